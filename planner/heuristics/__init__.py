@@ -1,0 +1,41 @@
+"""Heuristics behind one interface, chosen by name.
+
+A heuristic is a factory ``h(task) -> evaluator``; ``evaluator(states)`` takes
+a batch of bitset states, shape (B, n_words), and returns B floats (``inf``
+for a recognised dead end). The search hands it all new successors of an
+expanded node at once.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from planner.heuristics.blind import Blind
+from planner.heuristics.lmcut import LMCut
+from planner.heuristics.relaxation import HAdd, HFF, HMax
+from planner.task import Task
+
+Evaluator = Callable[[np.ndarray], np.ndarray]
+
+HEURISTICS: dict[str, Callable[..., Evaluator]] = {
+    "blind": Blind,
+    "hmax": HMax,
+    "hadd": HAdd,
+    "hff": HFF,
+    "lmcut": LMCut,
+}
+
+ADMISSIBLE = {"blind", "hmax", "lmcut"}
+
+
+def register(name: str, factory: Callable[..., Evaluator]) -> None:
+    """Make a heuristic available by name (e.g. the learned STRIPS-HGN)."""
+    HEURISTICS[name] = factory
+
+
+def make_heuristic(name: str, task: Task, **options) -> Evaluator:
+    """The evaluator of heuristic `name` for `task`; KeyError for an unknown name."""
+    if name not in HEURISTICS:
+        raise KeyError(f"unknown heuristic '{name}' (choose from {', '.join(sorted(HEURISTICS))})")
+    return HEURISTICS[name](task, **options)

@@ -1,0 +1,137 @@
+"""LM-cut (Helmert & Domshlak 2009): admissible landmark heuristic.
+
+The task is extended as in Fast Downward: an artificial fact that every state
+holds becomes the precondition of operators without one, and an artificial
+goal operator (cost 0) turns the goal into one fact. Each round recomputes
+h_max with the remaining costs, builds the goal zone of the justification
+graph (h_max supporters), cuts it from the state side, and charges the cut's
+cheapest cost.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from planner.heuristics._kernels import INF, explore
+from planner.heuristics.relaxation import preconditions_of
+from planner.task import Task, _csr
+
+
+@njit(cache=True)
+def _lmcut(states, n_real, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_ptr, pre_of_idx,
+           add_of_ptr, add_of_idx, cost):
+    n_ops = cost.shape[0]
+    goal_fact = n_facts - 1
+    init_fact = n_facts - 2
+    fact_cost = np.empty(n_facts, np.int64)
+    op_value = np.empty(n_ops, np.int64)
+    supporter = np.empty(n_ops, np.int64)
+    achiever = np.empty(n_facts, np.int64)
+    cap = n_facts + add_idx.shape[0] + 1
+    heap_keys = np.empty(cap, np.int64)
+    heap_vals = np.empty(cap, np.int64)
+    remaining = np.empty(n_ops, np.int64)
+    zone = np.zeros(n_facts, np.bool_)
+    reached = np.zeros(n_facts, np.bool_)
+    in_cut = np.zeros(n_ops, np.bool_)
+    stack = np.empty(n_facts, np.int64)
+    cut = np.empty(n_ops, np.int64)
+    no_goal = np.zeros(1, np.bool_)
+    n_words = (n_facts + 63) // 64
+    ext = np.zeros(n_words, np.uint64)
+    out = np.empty(states.shape[0], np.float64)
+    for s in range(states.shape[0]):
+        ext[:] = 0
+        ext[:states.shape[1]] = states[s]
+        ext[init_fact >> 6] |= np.uint64(1) << np.uint64(init_fact & 63)
+        remaining[:] = cost
+        h = 0
+        while True:
+            explore(ext, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_ptr, pre_of_idx, remaining,
+                    no_goal, 0, False, fact_cost, op_value, supporter, achiever, heap_keys, heap_vals)
+            if fact_cost[goal_fact] >= INF:
+                h = -1
+                break
+            if fact_cost[goal_fact] == 0:
+                break
+            # goal zone: facts that reach the goal through zero-cost supporter edges
+            zone[:] = False
+            zone[goal_fact] = True
+            stack[0] = goal_fact
+            top = 1
+            while top > 0:
+                top -= 1
+                f = stack[top]
+                for k in range(add_of_ptr[f], add_of_ptr[f + 1]):
+                    o = add_of_idx[k]
+                    if remaining[o] == 0 and op_value[o] < INF:
+                        p = supporter[o]
+                        if not zone[p]:
+                            zone[p] = True
+                            stack[top] = p
+                            top += 1
+            # forward from the state without entering the zone; edges into it form the cut
+            reached[:] = False
+            top = 0
+            for f in range(n_facts):
+                if fact_cost[f] == 0 and not zone[f] and (f == init_fact or f < n_real) and \
+                        (ext[f >> 6] >> np.uint64(f & 63)) & np.uint64(1):
+                    reached[f] = True
+                    stack[top] = f
+                    top += 1
+            n_cut = 0
+            while top > 0:
+                top -= 1
+                f = stack[top]
+                for k in range(pre_of_ptr[f], pre_of_ptr[f + 1]):
+                    o = pre_of_idx[k]
+                    if supporter[o] != f or op_value[o] >= INF:
+                        continue
+                    enters_zone = False
+                    for j in range(add_ptr[o], add_ptr[o + 1]):
+                        if zone[add_idx[j]]:
+                            enters_zone = True
+                            break
+                    if enters_zone:  # a cut operator; as in FD its other effects stay unreached
+                        if not in_cut[o]:
+                            in_cut[o] = True
+                            cut[n_cut] = o
+                            n_cut += 1
+                        continue
+                    for j in range(add_ptr[o], add_ptr[o + 1]):
+                        e = add_idx[j]
+                        if not reached[e]:
+                            reached[e] = True
+                            stack[top] = e
+                            top += 1
+            m = INF
+            for i in range(n_cut):
+                m = min(m, remaining[cut[i]])
+            for i in range(n_cut):
+                remaining[cut[i]] -= m
+                in_cut[cut[i]] = False
+            h += m
+        out[s] = np.inf if h < 0 else h
+    return out
+
+
+class LMCut:
+    """Evaluator of LM-cut for one task."""
+
+    def __init__(self, task: Task):
+        n = task.n_facts
+        self.n_real = n
+        init_fact, goal_fact = n, n + 1
+        pres = [list(task.pre(o)) or [init_fact] for o in range(task.n_ops)] + [list(task.goal)]
+        adds = [list(task.add(o)) for o in range(task.n_ops)] + [[goal_fact]]
+        self.n_facts = n + 2
+        self.pre_ptr, self.pre_idx = _csr(pres)
+        self.add_ptr, self.add_idx = _csr(adds)
+        self.pre_of = preconditions_of(self.pre_ptr, self.pre_idx, self.n_facts)
+        self.add_of = preconditions_of(self.add_ptr, self.add_idx, self.n_facts)
+        self.cost = np.append(task.cost, 0).astype(np.int64)
+
+    def __call__(self, states: np.ndarray) -> np.ndarray:
+        return _lmcut(np.atleast_2d(states), self.n_real, self.n_facts, self.pre_ptr, self.pre_idx,
+                      self.add_ptr, self.add_idx, self.pre_of[0], self.pre_of[1], self.add_of[0],
+                      self.add_of[1], self.cost)
