@@ -72,7 +72,7 @@ def _parse(path: str | Path, kind: str):
 
 def _describe_syntax_error(e: lark.exceptions.UnexpectedInput, kind: str) -> str:
     token = getattr(e, "token", None)
-    got = f"unexpected {token!r}" if token is not None and str(token) else "unexpected end of input"
+    got = f"unexpected '{token}'" if token is not None and str(token) else "unexpected end of input"
     if isinstance(e, lark.exceptions.UnexpectedCharacters):
         got = f"unexpected character {e.char!r}"
     expected = sorted(getattr(e, "expected", None) or getattr(e, "allowed", None) or [])

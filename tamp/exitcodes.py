@@ -1,0 +1,10 @@
+"""Exit codes of the `tamp` command (Fast Downward's numbers where it has one)."""
+SUCCESS = 0
+USAGE = 2  # argparse
+UNSOLVABLE = 11
+OUT_OF_MEMORY = 22
+OUT_OF_TIME = 23
+BAD_INPUT = 31
+UNSUPPORTED = 34
+
+EXIT_OF_STATUS = {"solved": SUCCESS, "unsolvable": UNSOLVABLE, "memory": OUT_OF_MEMORY, "timeout": OUT_OF_TIME}
