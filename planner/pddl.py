@@ -29,6 +29,7 @@ from planner.task import Task
 SUPPORTED_REQUIREMENTS = {Requirements.STRIPS, Requirements.TYPING, Requirements.NEG_PRECONDITION,
                           Requirements.EQUALITY, Requirements.ACTION_COSTS}
 ROOT_TYPE = "object"
+IMPLIED_BY_COSTS = ":numeric-fluents"
 
 
 @dataclass(frozen=True)
@@ -55,19 +56,34 @@ def _parser(kind: str):
 
 
 def _parse(path: str | Path, kind: str):
+    """Parse a file; returns (model, declared requirements as written)."""
     path = Path(path)
     try:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as e:
         raise PlanningInputError(f"cannot read {kind} file: {getattr(e, 'strerror', None) or e}", str(path))
+    text = text.lower()
+    declared = ":numeric-fluents" in text
+    if kind == "domain":
+        text = _allow_cost_functions(text)
     try:
-        return _parser(kind)(text.lower())
+        return _parser(kind)(text), declared
     except lark.exceptions.UnexpectedInput as e:
         raise PlanningInputError(_describe_syntax_error(e, kind), str(path), e.line, e.column) from None
     except lark.exceptions.VisitError as e:
         raise _validation_error(e.orig_exc, path) from None
     except (PDDLError, ValueError, AssertionError, TypeError, KeyError) as e:
         raise _validation_error(e, path) from None
+
+
+def _allow_cost_functions(text: str) -> str:
+    """IPC-2008 action costs allow static cost functions such as (distance ?a ?b),
+    which the `pddl` package only accepts with :numeric-fluents. Declare it for
+    the parser on the same line (line numbers stay); `load_task` drops it again,
+    and any numeric use beyond cost increases is rejected while flattening."""
+    if ":action-costs" in text and ":numeric-fluents" not in text:
+        return text.replace(":action-costs", ":action-costs " + IMPLIED_BY_COSTS, 1)
+    return text
 
 
 def _describe_syntax_error(e: lark.exceptions.UnexpectedInput, kind: str) -> str:
@@ -98,9 +114,13 @@ def load_task(domain_file: str | Path, problem_file: str | Path) -> Task:
     line) or UnsupportedFeatureError (a requirement or construct outside STRIPS
     with typing, negative preconditions, equality and action costs).
     """
-    domain = _parse(domain_file, "domain")
-    problem = _parse(problem_file, "problem")
-    _check_requirements(domain.requirements | problem.requirements, domain_file)
+    domain, numeric_declared = _parse(domain_file, "domain")
+    reqs = set(domain.requirements)
+    if not numeric_declared:
+        reqs.discard(Requirements.NUMERIC_FLUENTS)  # implied for the parser by _allow_cost_functions
+    _check_requirements(reqs, domain_file)
+    problem, _ = _parse(problem_file, "problem")
+    _check_requirements(set(problem.requirements) - reqs, problem_file)
     if problem.domain_name != domain.name:
         raise PlanningInputError(f"problem is for domain '{problem.domain_name}', "
                                  f"not '{domain.name}'", str(problem_file))

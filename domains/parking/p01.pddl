@@ -1,0 +1,11 @@
+; Four bays in a line (distance |i - j|), two cars to swap; bay b3 is reserved.
+(define (problem parking-swap)
+  (:domain parking)
+  (:objects red blue - car b1 b2 b3 b4 - bay)
+  (:init (parked red b1) (parked blue b2) (occupied b1) (occupied b2) (reserved b3)
+         (= (total-cost) 0) (= (distance b1 b1) 0) (= (distance b2 b2) 0) (= (distance b3 b3) 0) (= (distance b4 b4) 0)
+         (= (distance b1 b2) 1) (= (distance b2 b1) 1) (= (distance b2 b3) 1) (= (distance b3 b2) 1)
+         (= (distance b3 b4) 1) (= (distance b4 b3) 1) (= (distance b1 b3) 2) (= (distance b3 b1) 2)
+         (= (distance b2 b4) 2) (= (distance b4 b2) 2) (= (distance b1 b4) 3) (= (distance b4 b1) 3))
+  (:goal (and (parked red b2) (parked blue b1) (not (occupied b3))))
+  (:metric minimize (total-cost)))
