@@ -102,8 +102,9 @@ def search(task: Task, evaluator, algorithm: str = "astar", weight: float = 1.0,
     # The first calls load the compiled kernels (numba's cache): keep that out of the search time.
     init = task.initial_state()
     init_h = float(evaluator(init[None])[0])
-    successors(init, pre_mask, add_mask, del_mask, out_ops, out_states)
-    is_goal_state(np.frombuffer(init.tobytes(), dtype=np.uint64), goal_mask)
+    frozen_init = np.frombuffer(init.tobytes(), dtype=np.uint64)  # expanded states are read-only views
+    successors(frozen_init, pre_mask, add_mask, del_mask, out_ops, out_states)
+    is_goal_state(frozen_init, goal_mask)
     t0 = time.perf_counter()
     start_time = t0 if start_time is None else start_time
     deadline = math.inf if time_limit is None else start_time + time_limit
