@@ -8,6 +8,7 @@ Exit codes (mirroring Fast Downward's where it has one):
   23  time limit reached
   31  bad input: unreadable or malformed PDDL, inconsistent problem
   34  unsupported PDDL feature (requirement or construct)
+  35  missing, corrupt or incompatible model checkpoint
 """
 from __future__ import annotations
 
@@ -18,7 +19,8 @@ import sys
 import time
 from pathlib import Path
 
-from tamp.exitcodes import BAD_INPUT, EXIT_OF_STATUS, SUCCESS, UNSUPPORTED
+from planner.errors import PlanningInputError, UnsupportedFeatureError
+from tamp.exitcodes import BAD_CHECKPOINT, BAD_INPUT, EXIT_OF_STATUS, SUCCESS, UNSUPPORTED
 
 DESCRIPTION = __doc__
 
@@ -52,8 +54,20 @@ def _add_plan_parser(sub):
                    help="resident memory at which the search stops")
     p.add_argument("--plan-file", type=Path, default=None, metavar="F",
                    help="write the plan here (Fast Downward's format), atomically")
+    p.add_argument("--model", type=Path, default=None, metavar="PATH",
+                   help="STRIPS-HGN checkpoint folder (for --heuristic hgn)")
+    p.add_argument("--hgn-steps", type=int, default=None, metavar="M",
+                   help="message-passing steps at inference, 1..trained (default: trained)")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(run=cmd_plan)
+
+
+def heuristic_options(args) -> dict:
+    if args.heuristic != "hgn":
+        if args.model is not None or args.hgn_steps is not None:
+            raise PlanningInputError(f"--model and --hgn-steps are for --heuristic hgn, not {args.heuristic}")
+        return {}
+    return {"model": args.model, "steps": args.hgn_steps}
 
 
 def cmd_plan(args) -> int:
@@ -62,7 +76,7 @@ def cmd_plan(args) -> int:
     from planner.search import search
     t0 = time.perf_counter()
     task = load_task(args.domain, args.problem)
-    evaluator = make_heuristic(args.heuristic, task)
+    evaluator = make_heuristic(args.heuristic, task, **heuristic_options(args))
     result = search(task, evaluator, args.search, weight=args.weight, time_limit=args.time_limit,
                     memory_limit_mb=args.memory_limit, heuristic_name=args.heuristic, start_time=t0)
     if args.plan_file and result.solved:
@@ -100,7 +114,7 @@ def _add_validate_parser(sub):
 
 
 def cmd_validate(args) -> int:
-    from planner import PlanningInputError, load_task
+    from planner import load_task
     from planner.validate import read_plan, validate
     task = load_task(args.domain, args.problem)
     try:
@@ -144,6 +158,88 @@ def cmd_plan_and_execute(args) -> int:
     return EXIT_OF_STATUS[result.status]
 
 
+def _size_range(text: str) -> list[int]:
+    """'5-10' or '3,4,11' -> sizes."""
+    try:
+        sizes = []
+        for part in text.split(","):
+            lo, _, hi = part.partition("-")
+            sizes += list(range(int(lo), int(hi or lo) + 1))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected sizes like 5-10 or 3,4,11, got '{text}'")
+    if not sizes or min(sizes) < 1:
+        raise argparse.ArgumentTypeError(f"sizes must be >= 1, got '{text}'")
+    return sizes
+
+
+def _add_generate_parser(sub):
+    p = sub.add_parser("generate", help="write random problems of a domain",
+                       description="Uniformly random BlocksWorld problems (initial and goal states drawn "
+                       "uniformly from all states), files bw-NN-KK.pddl plus domain.pddl.")
+    p.add_argument("domain", choices=["blocksworld"])
+    p.add_argument("out", type=Path)
+    p.add_argument("--blocks", type=_size_range, default=_size_range("5-10"))
+    p.add_argument("--per-size", type=_positive(int), default=10)
+    p.add_argument("--seed", type=int, default=0)
+    p.set_defaults(run=cmd_generate)
+
+
+def cmd_generate(args) -> int:
+    from domains.blocksworld.generator import generate
+    paths = generate(args.out, args.blocks, args.per_size, args.seed)
+    print(f"wrote {len(paths)} problems and domain.pddl to {args.out}")
+    return SUCCESS
+
+
+def _add_train_gnn_parser(sub):
+    p = sub.add_parser("train-gnn", help="train the STRIPS-HGN heuristic",
+                       description="Generate BlocksWorld problems, label the states along reference plans "
+                       "(opt: Fast Downward astar(lmcut()); noopt: lama-first), train STRIPS-HGN, and write "
+                       "OUT/config.json + OUT/model.safetensors. Resumes an interrupted run in OUT.")
+    p.add_argument("--train-blocks", type=_size_range, default=_size_range("5-10"))
+    p.add_argument("--per-size", type=_positive(int), default=40, help="training problems per size")
+    p.add_argument("--labels", choices=["opt", "noopt"], default="opt")
+    p.add_argument("--steps", type=_positive(int), default=10, help="message-passing steps M")
+    p.add_argument("--hidden", type=_positive(int), default=32)
+    p.add_argument("--epochs", type=_positive(int), default=60)
+    p.add_argument("--batch-size", type=_positive(int), default=32)
+    p.add_argument("--lr", type=_positive(float), default=1e-3)
+    p.add_argument("--label-time-limit", type=_positive(float), default=120, metavar="S")
+    p.add_argument("--jobs", type=_positive(int), default=2, help="planner processes for labelling")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--data", type=Path, default=Path("runs/hgn-data"), help="problems and label cache")
+    p.add_argument("--out", type=Path, required=True)
+    p.add_argument("--no-resume", action="store_true")
+    p.set_defaults(run=cmd_train_gnn)
+
+
+def cmd_train_gnn(args) -> int:
+    from planner.hgn.data import LABEL_SOURCES, build_dataset, label_problems
+    from planner.hgn.train import TrainConfig, train
+    from domains.blocksworld.generator import generate
+    from tamp import __version__
+    problems = generate(args.data / "problems", args.train_blocks, args.per_size, args.seed)
+    domain = args.data / "problems" / "domain.pddl"
+    print(f"labelling {len(problems)} problems with {LABEL_SOURCES[args.labels]} (cached in {args.data / 'labels'})")
+    records = label_problems(domain, problems, args.labels, args.data / "labels", args.label_time_limit, args.jobs)
+    tasks, samples = build_dataset(domain, problems, records)
+    print(f"{len(tasks)} of {len(problems)} problems solved, {len(samples)} labelled states")
+    if not samples:
+        raise PlanningInputError("no labelled states: every labelling run failed", str(args.data))
+    cfg = TrainConfig(epochs=args.epochs, batch_size=args.batch_size, lr=args.lr, hidden=args.hidden,
+                      steps=args.steps, seed=args.seed)
+    metadata = {"domain": "blocksworld", "code_version": __version__,
+                "data": {"generator": "domains.blocksworld.generator (uniform states)",
+                         "train_blocks": args.train_blocks, "per_size": args.per_size, "seed": args.seed,
+                         "labels": args.labels, "label_planner": f"fast-downward {LABEL_SOURCES[args.labels]}",
+                         "label_time_limit_s": args.label_time_limit, "problems_solved": len(tasks),
+                         "states": len(samples)}}
+    summary = train(tasks, samples, cfg, args.out, metadata, resume=not args.no_resume)
+    print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs; "
+          f"model in {args.out}")
+    return SUCCESS
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="tamp", description="Object-centric task planning with learned "
                                      "heuristics and skills.\n" + DESCRIPTION.split("\n", 1)[1],
@@ -152,14 +248,19 @@ def build_parser() -> argparse.ArgumentParser:
     _add_plan_parser(sub)
     _add_validate_parser(sub)
     _add_plan_and_execute_parser(sub)
+    _add_generate_parser(sub)
+    _add_train_gnn_parser(sub)
     return parser
 
 
 def main(argv=None) -> int:
-    from planner.errors import PlanningInputError, UnsupportedFeatureError
+    from planner.hgn.checkpoint import CheckpointError
     args = build_parser().parse_args(argv)
     try:
         code = args.run(args)
+    except CheckpointError as e:
+        print(f"tamp {args.command}: bad checkpoint: {e}", file=sys.stderr)
+        code = BAD_CHECKPOINT
     except UnsupportedFeatureError as e:
         print(f"tamp {args.command}: unsupported: {e}", file=sys.stderr)
         code = UNSUPPORTED

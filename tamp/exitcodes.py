@@ -6,5 +6,6 @@ OUT_OF_MEMORY = 22
 OUT_OF_TIME = 23
 BAD_INPUT = 31
 UNSUPPORTED = 34
+BAD_CHECKPOINT = 35  # missing, corrupt or incompatible model checkpoint
 
 EXIT_OF_STATUS = {"solved": SUCCESS, "unsolvable": UNSOLVABLE, "memory": OUT_OF_MEMORY, "timeout": OUT_OF_TIME}

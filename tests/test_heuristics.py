@@ -33,7 +33,7 @@ def test_lmcut_is_between_hmax_and_optimal(summary, optimal):
         lm, hm = initial_h(task, "lmcut"), initial_h(task, "hmax")
         assert hm <= lm <= optimal.get(problem, np.inf), problem
         equal += lm == int(summary[(problem, "astar-lmcut")]["initial_h"])
-    assert equal >= 0.7 * len(ALL)  # tie-breaking differs from FD's; 99/130 equal when written
+    assert equal >= 0.9 * len(ALL)  # supporter tie-breaking differs from FD in a few; 122/130 when written
 
 
 def random_walk_states(task, n, seed=0, length=30):

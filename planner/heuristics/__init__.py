@@ -18,12 +18,18 @@ from planner.task import Task
 
 Evaluator = Callable[[np.ndarray], np.ndarray]
 
+def _hgn(task: Task, **options) -> Evaluator:
+    from planner.heuristics.hgn import HGNHeuristic  # imports torch only when asked for
+    return HGNHeuristic(task, **options)
+
+
 HEURISTICS: dict[str, Callable[..., Evaluator]] = {
     "blind": Blind,
     "hmax": HMax,
     "hadd": HAdd,
     "hff": HFF,
     "lmcut": LMCut,
+    "hgn": _hgn,
 }
 
 ADMISSIBLE = {"blind", "hmax", "lmcut"}

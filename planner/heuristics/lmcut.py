@@ -2,19 +2,66 @@
 
 The task is extended as in Fast Downward: an artificial fact that every state
 holds becomes the precondition of operators without one, and an artificial
-goal operator (cost 0) turns the goal into one fact. Each round recomputes
-h_max with the remaining costs, builds the goal zone of the justification
-graph (h_max supporters), cuts it from the state side, and charges the cut's
-cheapest cost.
+goal operator (cost 0) turns the goal into one fact. Each round takes
+h_max under the remaining costs, builds the goal zone of the justification
+graph (h_max supporters), cuts it from the state side, charges the cut's
+cheapest cost, and updates h_max incrementally for the lowered costs.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-from planner.heuristics._kernels import INF, explore
+from planner.heuristics._kernels import INF, explore, heap_pop, heap_push
 from planner.heuristics.relaxation import preconditions_of
 from planner.task import Task, _csr
+
+
+@njit(cache=True)
+def _lower_costs(cut, n_cut, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_ptr, pre_of_idx, cost,
+                 fact_cost, op_value, supporter, heap_keys, heap_vals):
+    """Update h_max after the costs of the cut operators went down (FD's incremental exploration).
+
+    Costs only fall, so only facts reached through a cheaper operator change;
+    an operator is re-examined only when its supporter got cheaper, and then
+    takes the most expensive precondition as its new supporter. Returns False
+    if the queue would overflow its arrays (the caller then recomputes h_max).
+    """
+    cap = heap_keys.shape[0]
+    size = 0
+    for i in range(n_cut):
+        o = cut[i]
+        target = op_value[o] + cost[o]
+        for k in range(add_ptr[o], add_ptr[o + 1]):
+            e = add_idx[k]
+            if target < fact_cost[e]:
+                fact_cost[e] = target
+                size = heap_push(heap_keys, heap_vals, size, target, e)
+    while size > 0:
+        c, f, size = heap_pop(heap_keys, heap_vals, size)
+        if c > fact_cost[f]:
+            continue
+        for k in range(pre_of_ptr[f], pre_of_ptr[f + 1]):
+            o = pre_of_idx[k]
+            if supporter[o] != f or op_value[o] <= c:
+                continue
+            best = f
+            for j in range(pre_ptr[o], pre_ptr[o + 1]):
+                p = pre_idx[j]
+                if fact_cost[p] > fact_cost[best]:
+                    best = p
+            supporter[o] = best
+            if fact_cost[best] != op_value[o]:
+                op_value[o] = fact_cost[best]
+                target = op_value[o] + cost[o]
+                if size + add_ptr[o + 1] - add_ptr[o] > cap:
+                    return False
+                for j in range(add_ptr[o], add_ptr[o + 1]):
+                    e = add_idx[j]
+                    if target < fact_cost[e]:
+                        fact_cost[e] = target
+                        size = heap_push(heap_keys, heap_vals, size, target, e)
+    return True
 
 
 @njit(cache=True)
@@ -46,9 +93,9 @@ def _lmcut(states, n_real, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_p
         ext[init_fact >> 6] |= np.uint64(1) << np.uint64(init_fact & 63)
         remaining[:] = cost
         h = 0
+        explore(ext, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_ptr, pre_of_idx, remaining,
+                no_goal, 0, False, fact_cost, op_value, supporter, achiever, heap_keys, heap_vals)
         while True:
-            explore(ext, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_ptr, pre_of_idx, remaining,
-                    no_goal, 0, False, fact_cost, op_value, supporter, achiever, heap_keys, heap_vals)
             if fact_cost[goal_fact] >= INF:
                 h = -1
                 break
@@ -111,6 +158,10 @@ def _lmcut(states, n_real, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_p
                 remaining[cut[i]] -= m
                 in_cut[cut[i]] = False
             h += m
+            if not _lower_costs(cut, n_cut, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_ptr, pre_of_idx,
+                                remaining, fact_cost, op_value, supporter, heap_keys, heap_vals):
+                explore(ext, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_ptr, pre_of_idx, remaining,
+                        no_goal, 0, False, fact_cost, op_value, supporter, achiever, heap_keys, heap_vals)
         out[s] = np.inf if h < 0 else h
     return out
 

@@ -1,0 +1,150 @@
+"""Training STRIPS-HGN: eq. 5.1 loss, Adam with weight decay, plateau decay, early stopping.
+
+Deterministic for a seed: weights are initialised from it and each epoch's
+shuffle is drawn from (seed, epoch), so a resumed run continues exactly where
+it stopped. After every epoch the training state (weights, optimiser,
+scheduler, counters) is written to OUT/.train-state/ as safetensors + JSON,
+and the best model so far (lowest validation loss) to OUT/ as a checkpoint.
+"""
+from __future__ import annotations
+
+import json
+import os
+import random
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from planner.hgn.batching import collate
+from planner.hgn.checkpoint import save_model
+from planner.hgn.data import Sample
+from planner.hgn.hypergraph import build_hypergraph, max_arities
+from planner.hgn.model import HGNConfig, STRIPSHGN, hgn_loss
+
+
+@dataclass
+class TrainConfig:
+    epochs: int = 60
+    batch_size: int = 32
+    lr: float = 1e-3
+    weight_decay: float = 2.5e-4
+    plateau_factor: float = 0.5
+    plateau_patience: int = 4
+    early_stop_patience: int = 10
+    val_fraction: float = 0.1
+    hidden: int = 32
+    steps: int = 10
+    seed: int = 0
+
+
+def split_problems(problems: list[str], fraction: float, seed: int) -> tuple[set, set]:
+    """Validation problems are a seeded random `fraction` of the problems (at least one)."""
+    order = sorted(problems)
+    random.Random(seed).shuffle(order)
+    n_val = max(1, round(len(order) * fraction)) if len(order) > 1 else 0
+    return set(order[n_val:]), set(order[:n_val])
+
+
+def _featurise(tasks, samples, arities):
+    graphs = {name: build_hypergraph(t, *arities) for name, t in tasks.items()}
+    feats = [graphs[s.problem].node_features(s.state[None], tasks[s.problem].n_facts)[0] for s in samples]
+    return [(graphs[s.problem], f) for s, f in zip(samples, feats)], torch.tensor([s.label for s in samples])
+
+
+def _save_state(path: Path, model, opt, sched, info: dict) -> None:
+    from safetensors.torch import save_file
+    path.mkdir(parents=True, exist_ok=True)
+    tensors = {f"model.{k}": v.detach().contiguous() for k, v in model.state_dict().items()}
+    opt_state = opt.state_dict()
+    for i, st in opt_state["state"].items():
+        for k, v in st.items():
+            tensors[f"opt.{i}.{k}"] = torch.as_tensor(v).contiguous()
+    meta = {"info": info, "param_groups": opt_state["param_groups"], "scheduler": sched.state_dict()}
+    save_file(tensors, str(path / ".state.tmp"))
+    (path / ".state.json.tmp").write_text(json.dumps(meta))
+    os.replace(path / ".state.tmp", path / "state.safetensors")
+    os.replace(path / ".state.json.tmp", path / "state.json")
+
+
+def _load_state(path: Path, model, opt, sched) -> dict | None:
+    from safetensors.torch import load_file
+    if not (path / "state.json").exists() or not (path / "state.safetensors").exists():
+        return None
+    tensors = load_file(str(path / "state.safetensors"))
+    meta = json.loads((path / "state.json").read_text())
+    model.load_state_dict({k[6:]: v for k, v in tensors.items() if k.startswith("model.")})
+    state: dict = {}
+    for k, v in tensors.items():
+        if k.startswith("opt."):
+            _, i, name = k.split(".", 2)
+            state.setdefault(int(i), {})[name] = v
+    opt.load_state_dict({"state": state, "param_groups": meta["param_groups"]})
+    sched.load_state_dict(meta["scheduler"])
+    return meta["info"]
+
+
+def evaluate(model, items, targets, batch_size=256) -> dict:
+    model.eval()
+    losses, errors = [], []
+    with torch.no_grad():
+        for i in range(0, len(items), batch_size):
+            out = model(collate(items[i:i + batch_size]))
+            y = targets[i:i + batch_size]
+            losses.append(hgn_loss(out, y).item() * len(y))
+            errors.append((out[-1].clamp(min=0) - y).abs())
+    err = torch.cat(errors)
+    return {"loss": sum(losses) / len(items), "mae": err.mean().item()}
+
+
+def train(tasks: dict, samples: list[Sample], cfg: TrainConfig, out_dir: str | Path, metadata: dict,
+          resume: bool = True, progress: bool = True) -> dict:
+    """Train on `samples` (of `tasks`), writing the best model to `out_dir`; returns the summary."""
+    from tqdm import tqdm
+    out = Path(out_dir)
+    torch.manual_seed(cfg.seed)
+    arities = tuple(max(a) for a in zip(*(max_arities(t) for t in tasks.values())))
+    train_names, val_names = split_problems(list(tasks), cfg.val_fraction, cfg.seed)
+    tr = [s for s in samples if s.problem in train_names]
+    va = [s for s in samples if s.problem in val_names]
+    tr_items, tr_y = _featurise(tasks, tr, arities)
+    va_items, va_y = _featurise(tasks, va, arities)
+    model = STRIPSHGN(HGNConfig(max_senders=arities[0], max_receivers=arities[1], hidden=cfg.hidden, steps=cfg.steps))
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=cfg.plateau_factor, patience=cfg.plateau_patience)
+    info = {"epoch": 0, "best_val": float("inf"), "bad_epochs": 0, "history": []}
+    state_dir = out / ".train-state"
+    if resume:
+        info = _load_state(state_dir, model, opt, sched) or info
+    bar = tqdm(range(info["epoch"], cfg.epochs), initial=info["epoch"], total=cfg.epochs, disable=not progress,
+               desc="train-gnn", unit="epoch")
+    for epoch in bar:
+        if info["bad_epochs"] >= cfg.early_stop_patience:
+            break
+        model.train()
+        order = np.random.default_rng([cfg.seed, epoch]).permutation(len(tr_items))
+        total = 0.0
+        for i in range(0, len(order), cfg.batch_size):
+            idx = order[i:i + cfg.batch_size]
+            loss = hgn_loss(model(collate([tr_items[j] for j in idx])), tr_y[idx])
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += loss.item() * len(idx)
+        val = evaluate(model, va_items, va_y) if va_items else {"loss": total / len(order), "mae": float("nan")}
+        sched.step(val["loss"])
+        info["history"].append({"epoch": epoch + 1, "train_loss": total / len(order), "val_loss": val["loss"],
+                                "val_mae": val["mae"], "lr": opt.param_groups[0]["lr"]})
+        if val["loss"] < info["best_val"]:
+            info["best_val"], info["bad_epochs"] = val["loss"], 0
+            summary = {"epochs_trained": epoch + 1, "best_val_loss": val["loss"], "best_val_mae": val["mae"],
+                       "train_samples": len(tr), "val_samples": len(va),
+                       "train_problems": len(train_names), "val_problems": len(val_names)}
+            save_model(model, out, {**metadata, "training": {**asdict(cfg), **summary}})
+        else:
+            info["bad_epochs"] += 1
+        info["epoch"] = epoch + 1
+        _save_state(state_dir, model, opt, sched, info)
+        bar.set_postfix(train=f"{total / len(order):.3f}", val=f"{val['loss']:.3f}", mae=f"{val['mae']:.2f}")
+    return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"]}

@@ -1,0 +1,63 @@
+"""`tamp generate` and `tamp train-gnn`: uniform generator, cached labels, deterministic resume."""
+import json
+from collections import Counter
+
+import pytest
+
+from domains.blocksworld.generator import lah, random_state
+from planner import load_task
+from tamp.cli import main
+
+
+def test_lah_numbers():
+    assert [lah(4, k) for k in range(1, 5)] == [24, 36, 12, 1]
+    assert sum(lah(5, k) for k in range(1, 6)) == 501  # BlocksWorld states of 5 blocks
+
+
+def test_generator_is_uniform_over_states():
+    import random
+    rng = random.Random(0)
+    counts = Counter(tuple(sorted(map(tuple, random_state(["a", "b", "c"], rng)))) for _ in range(13000))
+    assert len(counts) == 13  # all states of 3 blocks
+    assert max(counts.values()) < 1.15 * 1000 and min(counts.values()) > 0.85 * 1000
+
+
+def test_generate_writes_parseable_seeded_problems(tmp_path, capsys):
+    assert main(["generate", "blocksworld", str(tmp_path / "a"), "--blocks", "3-4", "--per-size", "2", "--seed", "7"]) == 0
+    assert main(["generate", "blocksworld", str(tmp_path / "b"), "--blocks", "4", "--per-size", "3", "--seed", "7"]) == 0
+    a, b = tmp_path / "a", tmp_path / "b"
+    assert sorted(p.name for p in a.glob("bw-*.pddl")) == ["bw-03-00.pddl", "bw-03-01.pddl", "bw-04-00.pddl", "bw-04-01.pddl"]
+    assert (a / "bw-04-01.pddl").read_text() == (b / "bw-04-01.pddl").read_text()  # same seed, same problem
+    task = load_task(a / "domain.pddl", a / "bw-04-00.pddl")
+    assert len(task.goal) == 4 and task.n_facts == 16 + 4 + 4 + 4 + 1
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    pytest.importorskip("torch")
+    root = tmp_path_factory.mktemp("hgn")
+    common = ["train-gnn", "--train-blocks", "3-4", "--per-size", "3", "--hidden", "8", "--steps", "2",
+              "--batch-size", "8", "--jobs", "1", "--data", str(root / "data"), "--seed", "3"]
+    assert main(common + ["--epochs", "2", "--out", str(root / "resumed")]) == 0
+    assert main(common + ["--epochs", "4", "--out", str(root / "resumed")]) == 0
+    assert main(common + ["--epochs", "4", "--out", str(root / "straight")]) == 0
+    return root
+
+
+def test_training_resumes_deterministically(trained):
+    from safetensors.torch import load_file
+    import torch
+    a = load_file(str(trained / "resumed" / "model.safetensors"))
+    b = load_file(str(trained / "straight" / "model.safetensors"))
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    state = json.loads((trained / "resumed" / ".train-state" / "state.json").read_text())
+    assert state["info"]["epoch"] == 4 and len(state["info"]["history"]) == 4
+
+
+def test_checkpoint_config_describes_training(trained):
+    cfg = json.loads((trained / "straight" / "config.json").read_text())
+    assert cfg["model"] == {"max_senders": 3, "max_receivers": 3, "hidden": 8, "steps": 2}
+    assert cfg["data"]["labels"] == "opt" and cfg["data"]["train_blocks"] == [3, 4]
+    assert cfg["data"]["problems_solved"] == 6 and cfg["training"]["weight_decay"] == 2.5e-4
+    labels = sorted((trained / "data" / "labels" / "opt").glob("*.json"))
+    assert len(labels) == 6 and json.loads(labels[0].read_text())["config"] == "astar-lmcut"
