@@ -210,6 +210,8 @@ def _add_train_gnn_parser(sub):
     p.add_argument("--data", type=Path, default=Path("runs/hgn-data"), help="problems and label cache")
     p.add_argument("--out", type=Path, required=True)
     p.add_argument("--no-resume", action="store_true")
+    p.add_argument("--init-from", type=Path, default=None, metavar="CHECKPOINT",
+                   help="start from this checkpoint's weights (same architecture), e.g. to train on more data")
     p.set_defaults(run=cmd_train_gnn)
 
 
@@ -234,9 +236,65 @@ def cmd_train_gnn(args) -> int:
                          "labels": args.labels, "label_planner": f"fast-downward {LABEL_SOURCES[args.labels]}",
                          "label_time_limit_s": args.label_time_limit, "problems_solved": len(tasks),
                          "states": len(samples)}}
-    summary = train(tasks, samples, cfg, args.out, metadata, resume=not args.no_resume)
+    if args.init_from:
+        metadata["data"]["init_from"] = str(args.init_from)
+    summary = train(tasks, samples, cfg, args.out, metadata, resume=not args.no_resume, init_from=args.init_from)
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs; "
           f"model in {args.out}")
+    return SUCCESS
+
+
+def _add_benchmark_parser(sub):
+    p = sub.add_parser("benchmark", help="run heuristic benchmarks; 'benchmark report' makes the tables",
+                       description="Run every (problem, configuration) pair of PROBLEMS (a folder with "
+                       "domain.pddl) in worker processes, appending one JSON line per run to OUT/runs.jsonl; "
+                       "a rerun skips finished pairs. 'tamp benchmark report RESULTS' writes the tables.",
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("action", nargs="?", choices=["run", "report"], default="run")
+    p.add_argument("results", nargs="?", type=Path, help="(report) the results folder with runs.jsonl")
+    p.add_argument("--problems", type=Path, help="folder of problems with domain.pddl")
+    p.add_argument("--heuristics", default="hmax,hadd,lmcut",
+                   help="comma-separated; learned: hgn:PATH@M (M message-passing steps)")
+    p.add_argument("--search", choices=["astar", "gbfs", "wastar"], default="astar")
+    p.add_argument("--time-limit", type=_positive(float), default=300, metavar="S")
+    p.add_argument("--memory-limit", type=_positive(float), default=None, metavar="MB")
+    p.add_argument("--jobs", type=_positive(int), default=1)
+    p.add_argument("--executor", choices=["local", "ray"], default="local")
+    p.add_argument("--address", default=None, help="Ray cluster address HOST:PORT (default: start a local Ray)")
+    p.add_argument("--out", type=Path, help="(run) results folder; (report) output folder, default RESULTS")
+    p.add_argument("--reference", type=Path, default=None,
+                   help="(report) Fast Downward / Scorpion logs folder or summary.csv to compare against")
+    p.add_argument("--in-distribution", type=_size_range, default=_size_range("5-10"))
+    p.add_argument("--title", default="Heuristic benchmark")
+    p.set_defaults(run=cmd_benchmark)
+
+
+def cmd_benchmark(args) -> int:
+    import platform
+    if args.action == "report":
+        from benchmarks.report import write_report
+        if args.results is None or not (args.results / "runs.jsonl").exists():
+            raise PlanningInputError("no runs.jsonl in the results folder", str(args.results))
+        if args.reference is not None and not args.reference.exists():
+            raise PlanningInputError("reference logs not found", str(args.reference))
+        machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
+        report = write_report(args.results, args.out, args.reference,
+                              (min(args.in_distribution), max(args.in_distribution)), args.title,
+                              "tamp " + " ".join(sys.argv[1:]) if sys.argv[0].endswith("tamp") else None, machine)
+        print(f"wrote {report}")
+        return SUCCESS
+    from benchmarks.runner import parse_configurations, run_benchmark
+    if args.problems is None or args.out is None:
+        raise PlanningInputError("benchmark run needs --problems DIR and --out DIR")
+    if not (args.problems / "domain.pddl").exists():
+        raise PlanningInputError("no domain.pddl in the problems folder", str(args.problems))
+    try:
+        configs = parse_configurations(args.heuristics, args.search)
+    except ValueError as e:
+        raise PlanningInputError(f"--heuristics: {e}")
+    new = run_benchmark(args.problems, configs, args.out, args.time_limit, args.memory_limit, args.jobs,
+                        args.executor, args.address)
+    print(f"{len(new)} runs appended to {args.out / 'runs.jsonl'}")
     return SUCCESS
 
 
@@ -250,6 +308,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_plan_and_execute_parser(sub)
     _add_generate_parser(sub)
     _add_train_gnn_parser(sub)
+    _add_benchmark_parser(sub)
     return parser
 
 

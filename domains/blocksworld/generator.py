@@ -9,6 +9,7 @@ every state the same probability. Goals name every block's position
 from __future__ import annotations
 
 import math
+import os
 import random
 from pathlib import Path
 
@@ -60,7 +61,7 @@ def generate(out_dir: str | Path, sizes, per_size: int, seed: int) -> list[Path]
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "domain.pddl").write_text(BLOCKSWORLD_DOMAIN.read_text())
+    _write_atomic(out / "domain.pddl", BLOCKSWORLD_DOMAIN.read_text())
     written = []
     for n in sizes:
         blocks = [f"b{i}" for i in range(1, n + 1)]
@@ -71,8 +72,16 @@ def generate(out_dir: str | Path, sizes, per_size: int, seed: int) -> list[Path]
             while sorted(map(tuple, goal)) == sorted(map(tuple, init)):
                 goal = random_state(blocks, rng)
             path = out / f"bw-{n:02d}-{k:02d}.pddl"
-            tmp = path.with_suffix(".tmp")
-            tmp.write_text(problem_pddl(path.stem, init, goal))
-            tmp.replace(path)
+            _write_atomic(path, problem_pddl(path.stem, init, goal))
             written.append(path)
     return written
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    """Write via a private temporary file and rename; leave an identical file untouched
+    (so concurrent readers, e.g. two training runs sharing a data folder, never see a partial file)."""
+    if path.exists() and path.read_text() == text:
+        return
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)

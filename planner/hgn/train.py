@@ -99,8 +99,11 @@ def evaluate(model, items, targets, batch_size=256) -> dict:
 
 
 def train(tasks: dict, samples: list[Sample], cfg: TrainConfig, out_dir: str | Path, metadata: dict,
-          resume: bool = True, progress: bool = True) -> dict:
-    """Train on `samples` (of `tasks`), writing the best model to `out_dir`; returns the summary."""
+          resume: bool = True, progress: bool = True, init_from: str | Path | None = None) -> dict:
+    """Train on `samples` (of `tasks`), writing the best model to `out_dir`; returns the summary.
+
+    `init_from` starts from another checkpoint's weights (same architecture) instead of the seed's.
+    """
     from tqdm import tqdm
     out = Path(out_dir)
     torch.manual_seed(cfg.seed)
@@ -111,6 +114,13 @@ def train(tasks: dict, samples: list[Sample], cfg: TrainConfig, out_dir: str | P
     tr_items, tr_y = _featurise(tasks, tr, arities)
     va_items, va_y = _featurise(tasks, va, arities)
     model = STRIPSHGN(HGNConfig(max_senders=arities[0], max_receivers=arities[1], hidden=cfg.hidden, steps=cfg.steps))
+    if init_from is not None:
+        from planner.hgn.checkpoint import CheckpointError, load_model
+        start, _ = load_model(init_from)
+        if start.config != model.config:
+            raise CheckpointError(f"--init-from model {start.config} differs from the one to train {model.config}",
+                                  str(init_from))
+        model.load_state_dict(start.state_dict())
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = torch.optim.lr_scheduler.ReduceLROnPlateau(opt, factor=cfg.plateau_factor, patience=cfg.plateau_patience)
     info = {"epoch": 0, "best_val": float("inf"), "bad_epochs": 0, "history": []}

@@ -1,0 +1,230 @@
+"""Benchmark report: the thesis' tables from runs.jsonl, with reference-planner comparison.
+
+Tables (one row per size, one column per configuration, best in bold), for the
+in-distribution and out-of-distribution splits:
+  coverage   ratio of problems solved within the limit (Tables 5.1, 5.5, 5.6)
+  time       search time, mean ± std, time-outs counted at the limit (5.2, 5.7)
+  length     plan length, mean ± std over solved problems (5.3, 5.8)
+  expanded   expanded nodes, mean ± std, time-outs with their partial counts (5.4)
+With reference logs (a folder of FD / Scorpion `*.log`, or their summary.csv):
+  gap        plan length / optimal length, mean over solved problems
+  vs-ref     for the same heuristic, our expansions and search time / the reference's
+Writes report.md, one CSV per table and PNG plots into the output folder.
+"""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import statistics
+from collections import defaultdict
+from pathlib import Path
+
+from planner.oracle import OPTIMAL_CONFIGS, parse_fd_log
+
+REFERENCE_CONFIG = {("astar", "hmax"): "astar-hmax", ("astar", "hadd"): "astar-hadd",
+                    ("astar", "lmcut"): "astar-lmcut", ("gbfs", "hff"): "gbfs-ff", ("astar", "blind"): "astar-blind"}
+
+
+CLASSICAL_ORDER = ("blind", "hmax", "hadd", "hff", "lmcut")
+
+
+def config_order(name: str):
+    """Classical heuristics first in the thesis' order, then learned ones by model and steps."""
+    base, _, steps = name.partition("@")
+    rank = CLASSICAL_ORDER.index(base) if base in CLASSICAL_ORDER else len(CLASSICAL_ORDER)
+    return rank, base, int(steps) if steps.isdigit() else 0
+
+
+def load_runs(path: Path) -> list[dict]:
+    runs = []
+    for line in path.read_text().splitlines():
+        try:
+            runs.append(json.loads(line))
+        except json.JSONDecodeError:
+            continue
+    return runs
+
+
+def load_reference(path: Path) -> dict[tuple[str, str], dict]:
+    """(problem, reference config) -> {solved, plan_length, expanded, search_time} from logs or a CSV."""
+    ref = {}
+    if path.is_file() and path.suffix == ".csv":
+        for r in csv.DictReader(open(path)):
+            num = lambda k, conv: conv(r[k]) if r.get(k) not in (None, "") else None
+            ref[(r["problem"], r["config"])] = {"solved": r["solved"] == "1", "plan_length": num("plan_length", int),
+                                                "expanded": num("expanded", int), "search_time": num("search_time", float)}
+        return ref
+    logs = sorted(path.rglob("*.log")) if path.is_dir() else []
+    if not logs:
+        raise FileNotFoundError(f"{path}: no summary.csv and no *.log files")
+    for log in logs:
+        problem, _, config = log.stem.partition(".")
+        run = parse_fd_log(log.read_text(errors="replace"))
+        ref[(problem, config)] = {"solved": run.solved, "plan_length": run.plan_length,
+                                  "expanded": run.expanded, "search_time": run.search_time}
+    return ref
+
+
+def optimal_lengths(ref: dict) -> dict[str, int]:
+    return {p: r["plan_length"] for (p, c), r in ref.items() if c in OPTIMAL_CONFIGS and r["solved"]}
+
+
+def _mean_std(xs):
+    if not xs:
+        return None
+    return statistics.mean(xs), (statistics.pstdev(xs) if len(xs) > 1 else 0.0)
+
+
+def cell_values(runs: list[dict], metric: str):
+    """The statistic of one (size, configuration) cell: a number or (mean, std), or None."""
+    if not runs:
+        return None
+    if metric == "coverage":
+        return sum(r["solved"] for r in runs) / len(runs)
+    if metric == "time":
+        return _mean_std([r["search_time"] if r["solved"] else r["time_limit"] for r in runs])
+    if metric == "length":
+        return _mean_std([r["plan_length"] for r in runs if r["solved"]])
+    if metric == "expanded":
+        return _mean_std([r["expanded"] for r in runs if r.get("expanded") is not None])
+    raise KeyError(metric)
+
+
+METRICS = {"coverage": ("Ratio of problems solved", max), "time": ("Search time (s), mean ± std", min),
+           "length": ("Plan length, mean ± std", min), "expanded": ("Expanded nodes, mean ± std", min)}
+
+
+def table(runs: list[dict], metric: str, sizes: list[int], configs: list[str]) -> list[list]:
+    """Rows [size, value per configuration] (values as returned by cell_values)."""
+    by_cell = defaultdict(list)
+    for r in runs:
+        by_cell[(r["size"], r["config"])].append(r)
+    return [[n] + [cell_values(by_cell.get((n, c), []), metric) for c in configs] for n in sizes]
+
+
+def _fmt(value, metric) -> str:
+    if value is None:
+        return "-"
+    if metric == "coverage":
+        return f"{value:.2f}"
+    digits = 3 if metric == "time" else 2
+    return f"{value[0]:.{digits}f} ± {value[1]:.{digits}f}"
+
+
+def markdown_table(rows, metric, configs) -> list[str]:
+    best_of = METRICS[metric][1]
+    out = ["| size | " + " | ".join(configs) + " |", "|---|" + "---|" * len(configs)]
+    for row in rows:
+        vals = row[1:]
+        keys = [v if metric == "coverage" else v[0] for v in vals if v is not None]
+        best = best_of(keys) if keys else None
+        cells = []
+        for v in vals:
+            text = _fmt(v, metric)
+            key = v if metric == "coverage" else (v[0] if v is not None else None)
+            cells.append(f"**{text}**" if v is not None and key == best and len(keys) > 1 else text)
+        out.append(f"| {row[0]} | " + " | ".join(cells) + " |")
+    return out
+
+
+def reference_comparison(runs, ref, configs) -> tuple[list[str], list[list]]:
+    """Per configuration: mean optimality gap, and expansions / time ratios to the same reference heuristic."""
+    optimal = optimal_lengths(ref)
+    lines = ["| configuration | reference config | solved | mean plan length / optimal | "
+             "mean expanded / reference | mean search time / reference |", "|---|---|---|---|---|---|"]
+    csv_rows = []
+    for c in configs:
+        rs = [r for r in runs if r["config"] == c]
+        gaps = [r["plan_length"] / optimal[r["problem"]] for r in rs if r["solved"] and optimal.get(r["problem"])]
+        ref_cfg = REFERENCE_CONFIG.get((rs[0]["search"], rs[0]["heuristic"])) if rs else None
+        exp_ratio, time_ratio = [], []
+        for r in rs:
+            other = ref.get((r["problem"], ref_cfg)) if ref_cfg else None
+            if other and other["solved"] and r["solved"]:
+                if other["expanded"]:
+                    exp_ratio.append(r["expanded"] / other["expanded"])
+                if other["search_time"]:
+                    time_ratio.append(r["search_time"] / other["search_time"])
+        f = lambda xs, d=3: f"{statistics.mean(xs):.{d}f}" if xs else "-"
+        lines.append(f"| {c} | {ref_cfg or '-'} | {sum(r['solved'] for r in rs)}/{len(rs)} | {f(gaps)} | "
+                     f"{f(exp_ratio)} | {f(time_ratio, 1)} |")
+        csv_rows.append([c, ref_cfg or "", sum(r["solved"] for r in rs), len(rs), f(gaps), f(exp_ratio), f(time_ratio, 1)])
+    return lines, csv_rows
+
+
+def _plots(runs, sizes, configs, out: Path) -> list[Path]:
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return []
+    paths = []
+    for metric, ylabel, log in (("coverage", "ratio solved", False), ("expanded", "expanded nodes (mean)", True),
+                                ("time", "search time (s, mean)", True)):
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for i, c in enumerate(configs):
+            rows = table(runs, metric, sizes, [c])
+            xs = [r[0] for r in rows if r[1] is not None]
+            ys = [r[1] if metric == "coverage" else r[1][0] for r in rows if r[1] is not None]
+            ax.plot(xs, ys, marker="o", label=c)
+        ax.set_xlabel("problem size (blocks)")
+        ax.set_ylabel(ylabel)
+        if log:
+            ax.set_yscale("log")
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        path = out / f"{metric}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
+
+
+def write_report(results: Path, out: Path | None = None, reference: Path | None = None,
+                 in_distribution: tuple[int, int] = (5, 10), title: str = "Heuristic benchmark",
+                 command: str | None = None, machine: str | None = None) -> Path:
+    """Write report.md, CSVs and plots for RESULTS/runs.jsonl; returns the report's path."""
+    out = out or results
+    out.mkdir(parents=True, exist_ok=True)
+    runs = [r for r in load_runs(results / "runs.jsonl") if r.get("size") is not None]
+    configs = sorted({r["config"] for r in runs}, key=config_order)
+    sizes = sorted({r["size"] for r in runs})
+    lo, hi = in_distribution
+    splits = [("In-distribution", [n for n in sizes if lo <= n <= hi]),
+              ("Out-of-distribution", [n for n in sizes if not lo <= n <= hi])]
+    lines = [f"# {title}", ""]
+    if command:
+        lines += [f"Command: `{command}`  "]
+    if machine:
+        lines += [f"Machine: {machine}  "]
+    limits = sorted({r["time_limit"] for r in runs})
+    lines += [f"{len(runs)} runs, time limit {', '.join(f'{l:g}' for l in limits)} s, "
+              f"in-distribution sizes {lo}-{hi}.", ""]
+    for split, split_sizes in splits:
+        if not split_sizes:
+            continue
+        for metric, (name, _) in METRICS.items():
+            rows = table(runs, metric, split_sizes, configs)
+            lines += [f"## {split}: {name}", ""] + markdown_table(rows, metric, configs) + [""]
+            with open(out / f"{split.lower()}-{metric}.csv", "w", newline="") as f:
+                w = csv.writer(f)
+                w.writerow(["size"] + [f"{c} {stat}" for c in configs for stat in
+                                       (("ratio",) if metric == "coverage" else ("mean", "std"))])
+                for row in rows:
+                    w.writerow([row[0]] + [x for v in row[1:] for x in
+                                           ((v,) if metric == "coverage" else (v if v else ("", "")))])
+    if reference is not None:
+        ref = load_reference(reference)
+        ref_lines, csv_rows = reference_comparison(runs, ref, configs)
+        lines += [f"## Against the reference planner ({reference.name})", ""] + ref_lines + [""]
+        with open(out / "reference.csv", "w", newline="") as f:
+            csv.writer(f).writerows([["config", "reference_config", "solved", "runs", "length_over_optimal",
+                                      "expanded_over_reference", "search_time_over_reference"]] + csv_rows)
+    for p in _plots(runs, sizes, configs, out):
+        lines += [f"![{p.stem}]({p.name})", ""]
+    report = out / "report.md"
+    report.write_text("\n".join(lines))
+    return report

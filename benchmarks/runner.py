@@ -1,0 +1,170 @@
+"""Benchmark runner: every (problem, configuration) pair as its own `tamp plan` process.
+
+Each finished run appends one JSON line to OUT/runs.jsonl (so a crash or
+Ctrl-C loses nothing but the runs in flight) and a rerun skips the pairs
+already there. Runs execute on a local pool of worker threads, each driving a
+child process with its own time and memory limit, or on a Ray cluster with
+the same result lines (`executor="ray"`).
+"""
+from __future__ import annotations
+
+import json
+import os
+import platform
+import re
+import subprocess
+import sys
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+GRACE_S = 30  # wall-clock allowance on top of the planner's own limit
+
+
+@dataclass(frozen=True)
+class Configuration:
+    """A heuristic (with its options) under a search algorithm, named for tables."""
+    name: str
+    heuristic: str
+    search: str = "astar"
+    model: str | None = None
+    steps: int | None = None
+
+    def plan_args(self) -> list[str]:
+        args = ["--search", self.search, "--heuristic", self.heuristic]
+        if self.model:
+            args += ["--model", self.model]
+        if self.steps:
+            args += ["--hgn-steps", str(self.steps)]
+        return args
+
+
+def parse_configurations(text: str, search: str = "astar") -> list[Configuration]:
+    """'hmax,lmcut,hgn:PATH@10' -> configurations; an hgn entry is named hgn-<folder>@M."""
+    configs = []
+    for item in filter(None, (s.strip() for s in text.split(","))):
+        if item.startswith("hgn:"):
+            path, _, steps = item[4:].rpartition("@") if "@" in item else (item[4:], "", "")
+            if steps and not steps.isdigit():
+                raise ValueError(f"bad HGN step count in '{item}' (expected hgn:PATH@M)")
+            steps_n = int(steps) if steps else None
+            label = f"hgn-{Path(path).name}" + (f"@{steps_n}" if steps_n else "")
+            configs.append(Configuration(label, "hgn", search, str(path), steps_n))
+        else:
+            configs.append(Configuration(item, item, search))
+    names = [c.name for c in configs]
+    if len(set(names)) != len(names):
+        raise ValueError(f"duplicate configuration names in '{text}'")
+    return configs
+
+
+def problem_size(stem: str) -> int | None:
+    """Blocks (or other size) from a name like bw-10-03; None if the name has no size."""
+    m = re.match(r"^[a-z]+-(\d+)-\d+$", stem)
+    return int(m.group(1)) if m else None
+
+
+def list_problems(problems_dir: Path) -> list[Path]:
+    """The problem files of a folder: every *.pddl except domain.pddl, sorted."""
+    return sorted(p for p in problems_dir.glob("*.pddl") if p.name != "domain.pddl")
+
+
+def run_one(domain: str, problem: str, config: dict, time_limit: float, memory_limit: float | None,
+            threads: int = 1) -> dict:
+    """Run one pair in a child `tamp plan` process using `threads` CPU threads; always returns a line."""
+    cfg = Configuration(**config)
+    # parallel runs must not oversubscribe the cores: OpenMP threads that spin slow torch down badly
+    env = {**os.environ, "OMP_NUM_THREADS": str(threads), "MKL_NUM_THREADS": str(threads)}
+    cmd = [sys.executable, "-m", "tamp.cli", "plan", domain, problem, *cfg.plan_args(),
+           "--time-limit", str(time_limit), "--json"]
+    if memory_limit:
+        cmd += ["--memory-limit", str(memory_limit)]
+    t0 = time.perf_counter()
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=time_limit + GRACE_S, env=env)
+        result = json.loads(out.stdout) if out.stdout.strip() else {
+            "status": "error", "error": out.stderr.strip().splitlines()[-1] if out.stderr.strip() else f"exit {out.returncode}"}
+    except subprocess.TimeoutExpired:
+        result = {"status": "timeout", "error": "killed after the wall-clock grace period"}
+    except json.JSONDecodeError:
+        result = {"status": "error", "error": "no JSON on stdout"}
+    stem = Path(problem).stem
+    keep = ("status", "plan_length", "plan_cost", "expanded", "evaluated", "generated", "search_time",
+            "total_time", "initial_h", "error")
+    line = {"problem": stem, "size": problem_size(stem), "config": cfg.name, "heuristic": cfg.heuristic,
+            "search": cfg.search, "model": cfg.model, "steps": cfg.steps, "time_limit": time_limit,
+            **{k: result.get(k) for k in keep}}
+    line["solved"] = line["status"] == "solved"
+    line["wall_time"] = time.perf_counter() - t0
+    line["host"] = platform.node()
+    return line
+
+
+def finished_pairs(runs_file: Path) -> set[tuple[str, str]]:
+    if not runs_file.exists():
+        return set()
+    done = set()
+    for line in runs_file.read_text().splitlines():
+        try:
+            r = json.loads(line)
+        except json.JSONDecodeError:
+            continue  # a line cut by a crash: that pair runs again
+        done.add((r["problem"], r["config"]))
+    return done
+
+
+def run_benchmark(problems_dir: Path, configs: list[Configuration], out: Path, time_limit: float = 300,
+                  memory_limit: float | None = None, jobs: int = 1, executor: str = "local",
+                  address: str | None = None, progress: bool = True) -> list[dict]:
+    """Run every unfinished (problem, configuration) pair; returns the new result lines."""
+    domain = problems_dir / "domain.pddl"
+    out.mkdir(parents=True, exist_ok=True)
+    runs_file = out / "runs.jsonl"
+    done = finished_pairs(runs_file)
+    todo = [(p, c) for p in list_problems(problems_dir) for c in configs if (p.stem, c.name) not in done]
+    lock = threading.Lock()
+    results = []
+
+    def record(line):
+        with lock, open(runs_file, "a") as f:
+            f.write(json.dumps(line) + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+        results.append(line)
+
+    from tqdm import tqdm
+    bar = tqdm(total=len(todo), desc="benchmark", unit="run", disable=not progress)
+    threads = 1 if executor == "ray" else max(1, (os.cpu_count() or 1) // max(1, jobs))
+    calls = [(str(domain), str(p), asdict(c), time_limit, memory_limit, threads) for p, c in todo]
+    if executor == "ray":
+        for line in _run_on_ray(calls, address):
+            record(line)
+            bar.update()
+    else:
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            for fut in as_completed([pool.submit(run_one, *c) for c in calls]):
+                record(fut.result())
+                bar.update()
+    bar.close()
+    return results
+
+
+def _run_on_ray(calls, address):
+    try:
+        import ray
+    except ImportError:
+        raise RuntimeError("the ray executor needs Ray: pip install 'tamp-vcil[ray]'") from None
+    started = not ray.is_initialized()
+    if started:
+        ray.init(address=address, include_dashboard=False, log_to_driver=False)
+    try:
+        remote = ray.remote(num_cpus=1)(run_one)
+        pending = [remote.remote(*c) for c in calls]
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            yield ray.get(ready[0])
+    finally:
+        if started:
+            ray.shutdown()

@@ -1,0 +1,123 @@
+"""Benchmark runner and report: resume, executors, thesis-layout tables, reference comparison."""
+import csv
+import json
+import shutil
+
+import pytest
+
+from benchmarks.report import cell_values, load_reference, markdown_table, table, write_report
+from benchmarks.runner import Configuration, parse_configurations, run_benchmark
+from conftest import REFERENCE, reference_or_skip
+
+
+@pytest.fixture
+def tiny_problems(tmp_path):
+    ref = reference_or_skip() / "problems"
+    d = tmp_path / "problems"
+    d.mkdir()
+    for name in ("domain", "bw-03-00", "bw-04-01", "bw-05-00"):
+        shutil.copy(ref / f"{name}.pddl", d)
+    return d
+
+
+def strip_volatile(lines):
+    drop = ("search_time", "total_time", "wall_time", "host")
+    return sorted((json.dumps({k: v for k, v in r.items() if k not in drop}, sort_keys=True) for r in lines))
+
+
+def test_configurations_parse_names_models_and_steps():
+    cfgs = parse_configurations("hmax,lmcut,hgn:checkpoints/hgn-blocksworld-opt@5")
+    assert [c.name for c in cfgs] == ["hmax", "lmcut", "hgn-hgn-blocksworld-opt@5"]
+    assert cfgs[2].plan_args() == ["--search", "astar", "--heuristic", "hgn", "--model",
+                                   "checkpoints/hgn-blocksworld-opt", "--hgn-steps", "5"]
+    with pytest.raises(ValueError, match="duplicate"):
+        parse_configurations("hmax,hmax")
+
+
+def test_runs_append_and_resume_skips_finished_pairs(tiny_problems, tmp_path, optimal):
+    out = tmp_path / "results"
+    configs = parse_configurations("hmax,lmcut")
+    first = run_benchmark(tiny_problems, configs[:1], out, time_limit=30, jobs=2, progress=False)
+    assert len(first) == 3 and all(r["solved"] for r in first)
+    assert {r["problem"]: r["plan_length"] for r in first} == {p: optimal[p] for p in ("bw-03-00", "bw-04-01", "bw-05-00")}
+    again = run_benchmark(tiny_problems, configs, out, time_limit=30, jobs=2, progress=False)
+    assert sorted((r["problem"], r["config"]) for r in again) == [("bw-03-00", "lmcut"), ("bw-04-01", "lmcut"),
+                                                                  ("bw-05-00", "lmcut")]
+    lines = (out / "runs.jsonl").read_text().splitlines()
+    assert len(lines) == 6 and {json.loads(l)["size"] for l in lines} == {3, 4, 5}
+    with open(out / "runs.jsonl", "a") as f:
+        f.write('{"problem": "bw-05-00", "conf')  # a line cut by a crash
+    assert len(run_benchmark(tiny_problems, configs, out, time_limit=30, progress=False)) == 0
+
+
+def test_a_timeout_is_recorded_with_partial_statistics(tmp_path):
+    ref = reference_or_skip() / "problems"
+    d = tmp_path / "p"
+    d.mkdir()
+    shutil.copy(ref / "domain.pddl", d)
+    shutil.copy(ref / "bw-12-00.pddl", d)
+    [r] = run_benchmark(d, parse_configurations("hmax"), tmp_path / "r", time_limit=1, progress=False)
+    assert r["status"] == "timeout" and not r["solved"] and r["expanded"] > 0
+
+
+def test_ray_executor_gives_the_same_lines_as_local(tiny_problems, tmp_path):
+    pytest.importorskip("ray")
+    configs = parse_configurations("hadd,lmcut")
+    local = run_benchmark(tiny_problems, configs, tmp_path / "local", time_limit=30, jobs=2, progress=False)
+    ray_lines = run_benchmark(tiny_problems, configs, tmp_path / "ray", time_limit=30, executor="ray", progress=False)
+    assert strip_volatile(local) == strip_volatile(ray_lines) and len(local) == 6
+
+
+def run_line(problem, size, config, solved, length, expanded, time, limit=300):
+    return {"problem": problem, "size": size, "config": config, "heuristic": config, "search": "astar",
+            "solved": solved, "status": "solved" if solved else "timeout", "plan_length": length if solved else None,
+            "expanded": expanded, "search_time": time if solved else limit, "time_limit": limit}
+
+
+HANDMADE = [run_line("bw-05-00", 5, "hadd", True, 10, 20, 1.0), run_line("bw-05-01", 5, "hadd", True, 14, 40, 3.0),
+            run_line("bw-05-00", 5, "lmcut", True, 10, 30, 2.0), run_line("bw-05-01", 5, "lmcut", False, None, 500, 0),
+            run_line("bw-11-00", 11, "hadd", True, 30, 100, 4.0), run_line("bw-11-00", 11, "lmcut", False, None, 9, 0)]
+
+
+def test_table_statistics_on_a_handmade_file():
+    cov = table(HANDMADE, "coverage", [5, 11], ["hadd", "lmcut"])
+    assert cov == [[5, 1.0, 0.5], [11, 1.0, 0.0]]
+    t = table(HANDMADE, "time", [5], ["hadd", "lmcut"])
+    assert t[0][1] == (2.0, 1.0) and t[0][2] == (151.0, 149.0)  # time-outs count at the limit
+    length = table(HANDMADE, "length", [5, 11], ["hadd", "lmcut"])
+    assert length[0][1] == (12.0, 2.0) and length[0][2] == (10.0, 0.0) and length[1][2] is None
+    exp = table(HANDMADE, "expanded", [5], ["hadd", "lmcut"])
+    assert exp[0][1] == (30.0, 10.0) and exp[0][2] == (265.0, 235.0)
+    md = markdown_table(cov, "coverage", ["hadd", "lmcut"])
+    assert md[0] == "| size | hadd | lmcut |" and md[2] == "| 5 | **1.00** | 0.50 |" and md[3] == "| 11 | **1.00** | 0.00 |"
+    assert markdown_table(length, "length", ["hadd", "lmcut"])[3] == "| 11 | 30.00 ± 0.00 | - |"
+
+
+def test_report_has_the_thesis_tables_and_reference_comparison(tmp_path):
+    res = tmp_path / "res"
+    res.mkdir()
+    (res / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in HANDMADE))
+    ref = tmp_path / "summary.csv"
+    with open(ref, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["problem", "config", "solved", "plan_length", "expanded", "search_time"])
+        w.writerows([["bw-05-00", "astar-lmcut", 1, 10, 15, 0.5], ["bw-05-01", "astar-lmcut", 1, 12, 100, 1.0],
+                     ["bw-11-00", "astar-lmcut", 1, 28, 50, 2.0], ["bw-05-00", "astar-hadd", 1, 10, 40, 0.5]])
+    text = write_report(res, reference=ref).read_text()
+    for heading in ("In-distribution: Ratio of problems solved", "In-distribution: Search time",
+                    "In-distribution: Plan length", "In-distribution: Expanded nodes",
+                    "Out-of-distribution: Ratio of problems solved"):
+        assert f"## {heading}" in text
+    # hadd: lengths 10/10, 14/12, 30/28 -> mean gap (1 + 7/6 + 15/14) / 3; expansions 20/40 on bw-05-00
+    assert f"| hadd | astar-hadd | 3/3 | {(1 + 14 / 12 + 30 / 28) / 3:.3f} | 0.500 | 2.0 |" in text
+    assert "| lmcut | astar-lmcut | 1/3 | 1.000 | 2.000 | 4.0 |" in text
+    assert (res / "coverage.png").exists() and (res / "in-distribution-coverage.csv").exists()
+
+
+def test_reference_logs_folder_reads_like_the_summary(summary):
+    logs = load_reference(REFERENCE / "scorpion" / "logs")
+    csv_ref = load_reference(REFERENCE / "scorpion" / "summary.csv")
+    for key in [("bw-05-00", "astar-lmcut"), ("bw-13-07", "astar-lmcut"), ("bw-14-00", "astar-hmax")]:
+        assert logs[key]["solved"] == csv_ref[key]["solved"]
+        if logs[key]["solved"]:
+            assert logs[key]["plan_length"] == csv_ref[key]["plan_length"]
