@@ -61,3 +61,17 @@ def test_checkpoint_config_describes_training(trained):
     assert cfg["data"]["problems_solved"] == 6 and cfg["training"]["weight_decay"] == 2.5e-4
     labels = sorted((trained / "data" / "labels" / "opt").glob("*.json"))
     assert len(labels) == 6 and json.loads(labels[0].read_text())["config"] == "astar-lmcut"
+
+
+def test_init_from_starts_at_the_given_weights_and_rejects_other_shapes(trained, tmp_path):
+    from tamp.exitcodes import BAD_CHECKPOINT
+    common = ["train-gnn", "--train-blocks", "3-4", "--per-size", "3", "--steps", "2", "--batch-size", "8",
+              "--jobs", "1", "--data", str(trained / "data"), "--seed", "3", "--epochs", "1",
+              "--init-from", str(trained / "straight")]
+    assert main(common + ["--hidden", "16", "--out", str(tmp_path / "wide")]) == BAD_CHECKPOINT
+    assert main(common + ["--hidden", "8", "--lr", "1e-9", "--out", str(tmp_path / "tuned")]) == 0
+    from safetensors.torch import load_file
+    import torch
+    start = load_file(str(trained / "straight" / "model.safetensors"))
+    tuned = load_file(str(tmp_path / "tuned" / "model.safetensors"))
+    assert all(torch.allclose(start[k], tuned[k], atol=1e-6) for k in start)  # lr ~ 0: still the start
