@@ -111,7 +111,8 @@ def finished_pairs(runs_file: Path) -> set[tuple[str, str]]:
             r = json.loads(line)
         except json.JSONDecodeError:
             continue  # a line cut by a crash: that pair runs again
-        done.add((r["problem"], r["config"]))
+        if r.get("status") != "error":  # a run that failed to start runs again
+            done.add((r["problem"], r["config"]))
     return done
 
 

@@ -292,6 +292,10 @@ def cmd_benchmark(args) -> int:
         configs = parse_configurations(args.heuristics, args.search)
     except ValueError as e:
         raise PlanningInputError(f"--heuristics: {e}")
+    from planner.hgn.checkpoint import read_config
+    for c in configs:
+        if c.model:
+            read_config(c.model)  # a bad model fails here, once, not in every run
     new = run_benchmark(args.problems, configs, args.out, args.time_limit, args.memory_limit, args.jobs,
                         args.executor, args.address)
     print(f"{len(new)} runs appended to {args.out / 'runs.jsonl'}")

@@ -48,6 +48,10 @@ def test_runs_append_and_resume_skips_finished_pairs(tiny_problems, tmp_path, op
     with open(out / "runs.jsonl", "a") as f:
         f.write('{"problem": "bw-05-00", "conf')  # a line cut by a crash
     assert len(run_benchmark(tiny_problems, configs, out, time_limit=30, progress=False)) == 0
+    with open(out / "runs.jsonl", "a") as f:
+        f.write('\n{"problem": "bw-04-01", "config": "hadd", "status": "error"}\n')
+    rerun = run_benchmark(tiny_problems, parse_configurations("hadd"), out, time_limit=30, progress=False)
+    assert len(rerun) == 3  # an error line does not count as finished
 
 
 def test_a_timeout_is_recorded_with_partial_statistics(tmp_path):
