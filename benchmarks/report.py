@@ -196,8 +196,11 @@ def write_report(results: Path, out: Path | None = None, reference: Path | None 
     splits = [("In-distribution", [n for n in sizes if lo <= n <= hi]),
               ("Out-of-distribution", [n for n in sizes if not lo <= n <= hi])]
     lines = [f"# {title}", ""]
+    commands = results / "commands.txt"
+    if commands.exists():
+        lines += [f"Runs: `{c}`  " for c in dict.fromkeys(commands.read_text().splitlines())]
     if command:
-        lines += [f"Command: `{command}`  "]
+        lines += [f"Report: `{command}`  "]
     if machine:
         lines += [f"Machine: {machine}  "]
     limits = sorted({r["time_limit"] for r in runs})

@@ -12,6 +12,7 @@ import json
 import os
 import platform
 import re
+import shlex
 import subprocess
 import sys
 import threading
@@ -42,7 +43,8 @@ class Configuration:
 
 
 def parse_configurations(text: str, search: str = "astar") -> list[Configuration]:
-    """'hmax,lmcut,hgn:PATH@10' -> configurations; an hgn entry is named hgn-<folder>@M."""
+    """'hmax,lmcut,hgn:PATH@10' -> configurations; an hgn entry is named after its folder
+    (prefixed with 'hgn-' unless it starts with 'hgn'), plus '@M'."""
     configs = []
     for item in filter(None, (s.strip() for s in text.split(","))):
         if item.startswith("hgn:"):
@@ -50,7 +52,8 @@ def parse_configurations(text: str, search: str = "astar") -> list[Configuration
             if steps and not steps.isdigit():
                 raise ValueError(f"bad HGN step count in '{item}' (expected hgn:PATH@M)")
             steps_n = int(steps) if steps else None
-            label = f"hgn-{Path(path).name}" + (f"@{steps_n}" if steps_n else "")
+            folder = Path(path).name
+            label = (folder if folder.startswith("hgn") else f"hgn-{folder}") + (f"@{steps_n}" if steps_n else "")
             configs.append(Configuration(label, "hgn", search, str(path), steps_n))
         else:
             configs.append(Configuration(item, item, search))
@@ -125,6 +128,8 @@ def run_benchmark(problems_dir: Path, configs: list[Configuration], out: Path, t
     runs_file = out / "runs.jsonl"
     done = finished_pairs(runs_file)
     todo = [(p, c) for p in list_problems(problems_dir) for c in configs if (p.stem, c.name) not in done]
+    with open(out / "commands.txt", "a") as f:  # the report cites how its runs were made
+        f.write(shlex.join(["tamp", *sys.argv[1:]]) + "\n")
     lock = threading.Lock()
     results = []
 

@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import sys
 import time
 from pathlib import Path
@@ -280,7 +281,7 @@ def cmd_benchmark(args) -> int:
         machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
         report = write_report(args.results, args.out, args.reference,
                               (min(args.in_distribution), max(args.in_distribution)), args.title,
-                              "tamp " + " ".join(sys.argv[1:]) if sys.argv[0].endswith("tamp") else None, machine)
+                              shlex.join(["tamp", *sys.argv[1:]]) if sys.argv[0].endswith("tamp") else None, machine)
         print(f"wrote {report}")
         return SUCCESS
     from benchmarks.runner import parse_configurations, run_benchmark

@@ -27,7 +27,8 @@ def strip_volatile(lines):
 
 def test_configurations_parse_names_models_and_steps():
     cfgs = parse_configurations("hmax,lmcut,hgn:checkpoints/hgn-blocksworld-opt@5")
-    assert [c.name for c in cfgs] == ["hmax", "lmcut", "hgn-hgn-blocksworld-opt@5"]
+    assert [c.name for c in cfgs] == ["hmax", "lmcut", "hgn-blocksworld-opt@5"]
+    assert parse_configurations("hgn:models/mine")[0].name == "hgn-mine"
     assert cfgs[2].plan_args() == ["--search", "astar", "--heuristic", "hgn", "--model",
                                    "checkpoints/hgn-blocksworld-opt", "--hgn-steps", "5"]
     with pytest.raises(ValueError, match="duplicate"):
