@@ -125,10 +125,11 @@ def test_saved_model_reloads_to_identical_outputs(tmp_path):
 @pytest.mark.skipif(not SHIPPED.exists(), reason="shipped checkpoint not built yet")
 @pytest.mark.parametrize("steps", [1, 10])
 def test_hgn_heuristic_solves_a_problem_and_the_plan_validates(steps):
-    task = ref_task("bw-07-04")
-    h = make_heuristic("hgn", task, model=SHIPPED, steps=steps)
-    r = search(task, h, "astar", heuristic_name="hgn", time_limit=120)
-    assert r.solved and validate(task, r.plan).valid
+    from planner import load_task
+    for task in (load_task(*domain_files("blocksworld", "scene-default")), ref_task("bw-07-04")):
+        h = make_heuristic("hgn", task, model=SHIPPED, steps=steps)
+        r = search(task, h, "astar", heuristic_name="hgn", time_limit=120)
+        assert r.solved and validate(task, r.plan).valid
 
 
 def test_bad_checkpoints_give_clear_errors(tmp_path):
