@@ -133,7 +133,7 @@ def _add_plan_and_execute_parser(sub):
                        description="Plan a tabletop scene and execute it with the learned skills.")
     p.add_argument("--problem", type=Path, default=DEFAULT_SCENE_PROBLEM,
                    help="PDDL problem of the scene (default: the bundled default scene)")
-    p.add_argument("--heuristic", default="lmcut")
+    p.add_argument("--heuristic", choices=["blind", "hmax", "hadd", "hff", "lmcut"], default="lmcut")
     p.add_argument("--time-limit", type=_positive(float), default=60.0)
     p.set_defaults(run=cmd_plan_and_execute)
 
