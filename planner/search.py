@@ -51,8 +51,9 @@ class SearchResult:
     def to_json(self) -> dict:
         d = asdict(self)
         d.update(solved=self.solved, plan_length=self.plan_length)
-        if d["initial_h"] is not None:
-            d["initial_h"] = None if math.isinf(d["initial_h"]) else int(d["initial_h"])
+        h = d["initial_h"]
+        if h is not None:  # integers stay integers; a learned heuristic's value keeps its fraction
+            d["initial_h"] = None if math.isinf(h) else (int(h) if h == int(h) else round(h, 4))
         return d
 
     def fd_lines(self) -> list[str]:

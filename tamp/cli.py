@@ -96,14 +96,17 @@ def cmd_plan(args) -> int:
 
 
 def _fmt_h(h: float) -> str:
-    return "infinity" if h == float("inf") else str(int(h))
+    return "infinity" if h == float("inf") else (str(int(h)) if h == int(h) else f"{h:.4f}")
 
 
 def write_plan(path: Path, plan: list[str], cost: int, unit_cost: bool) -> None:
     """Write a plan as Fast Downward does, via a temporary file and rename."""
     tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_text("".join(a + "\n" for a in plan) + f"; cost = {cost} ({'unit cost' if unit_cost else 'general cost'})\n")
-    os.replace(tmp, path)
+    try:
+        tmp.write_text("".join(a + "\n" for a in plan) + f"; cost = {cost} ({'unit cost' if unit_cost else 'general cost'})\n")
+        os.replace(tmp, path)
+    except OSError as e:
+        raise PlanningInputError(f"cannot write plan file: {e.strerror}", str(path))
 
 
 def _add_validate_parser(sub):

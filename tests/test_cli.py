@@ -95,3 +95,8 @@ def test_plan_and_execute_plans_the_default_scene(capsys):
     code, out, _ = run(capsys, "plan-and-execute")
     assert code == 0
     assert "Plan length: 8 step(s)." in out and "4 pick-and-place skill(s)" in out
+
+
+def test_unwritable_plan_file_is_one_line(capsys, tmp_path):
+    code, _, err = run(capsys, "plan", *bw("bw-03-01"), "--plan-file", tmp_path / "missing" / "plan.txt")
+    assert code == exitcodes.BAD_INPUT and "cannot write plan file" in err and err.count("\n") == 1
