@@ -9,6 +9,7 @@ Exit codes (mirroring Fast Downward's where it has one):
   31  bad input: unreadable or malformed PDDL, inconsistent problem
   34  unsupported PDDL feature (requirement or construct)
   35  missing, corrupt or incompatible model checkpoint
+  36  missing, unreadable or foreign episode dataset
 """
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ import time
 from pathlib import Path
 
 from planner.errors import PlanningInputError, UnsupportedFeatureError
-from tamp.exitcodes import BAD_CHECKPOINT, BAD_INPUT, EXIT_OF_STATUS, SUCCESS, UNSUPPORTED
+from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT, EXIT_OF_STATUS, SUCCESS, UNSUPPORTED
 
 DESCRIPTION = __doc__
 
@@ -306,6 +307,76 @@ def cmd_benchmark(args) -> int:
     return SUCCESS
 
 
+def _add_collect_parser(sub):
+    p = sub.add_parser("collect", help="scripted-expert episodes into an HDF5 dataset; 'collect info|replay'",
+                       description="Run the scripted expert for --episodes episodes spread evenly over the "
+                       "chosen variations and write them to OUT (robomimic layout). A killed run keeps its "
+                       "finished episodes in OUT.parts/ and the same command resumes it. "
+                       "'tamp collect info DATASET' summarises a dataset; 'tamp collect replay DATASET "
+                       "--episode I --video V.mp4' re-renders an episode with its ground-truth boxes.")
+    p.add_argument("action", nargs="?", choices=["run", "info", "replay"], default="run")
+    p.add_argument("dataset", nargs="?", type=Path, help="(info, replay) the dataset file")
+    p.add_argument("--env", choices=["blocks", "pick-place"], default="blocks")
+    p.add_argument("--robot", choices=["ur5e", "panda"], default="ur5e",
+                   help="ur5e (the agent, Robotiq 2F-85) or panda (the demonstrator)")
+    p.add_argument("--variations", default="all", help="'all' or comma-separated 1-based indices or keys")
+    p.add_argument("--cubes", default="red,green,blue,yellow", help="(blocks) 3-6 cube colours")
+    p.add_argument("--episodes", type=_positive(int), default=16)
+    p.add_argument("--workers", type=_positive(int), default=1)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--camera-size", type=_positive(int), default=None, metavar="PX",
+                   help="square image size (run: default 128; replay: default the dataset's)")
+    p.add_argument("--no-depth", action="store_true", help="store RGB only")
+    p.add_argument("--eye-in-hand", action="store_true", help="also render the wrist camera")
+    p.add_argument("--no-render", action="store_true", help="no images (states, actions and labels only)")
+    p.add_argument("--out", type=Path, help="(run) the dataset file to write")
+    p.add_argument("--episode", type=int, default=0, help="(replay) episode index")
+    p.add_argument("--video", type=Path, help="(replay) output .mp4 or .gif")
+    p.add_argument("--json", action="store_true", help="(run, info) print a JSON summary")
+    p.set_defaults(run=cmd_collect)
+
+
+def cmd_collect(args) -> int:
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    from skills import dataset
+    if args.action in ("info", "replay"):
+        if args.dataset is None:
+            raise PlanningInputError(f"collect {args.action} needs a DATASET file")
+        if args.action == "info":
+            info = dataset.summary(args.dataset)
+            print(json.dumps(info, indent=1) if args.json else "\n".join(f"{k}: {v}" for k, v in info.items()))
+            return SUCCESS
+        if args.video is None:
+            raise PlanningInputError("collect replay needs --video OUT.mp4")
+        from skills.replay import replay_frames, write_video
+        frames = replay_frames(args.dataset, args.episode, size=args.camera_size)
+        print(f"wrote {write_video(frames, args.video)} ({len(frames)} frames)")
+        return SUCCESS
+    from skills.collect import collect, env_args
+    from skills.commands import select_variations
+    if args.out is None:
+        raise PlanningInputError("collect needs --out DATASET.hdf5")
+    cubes = [c.strip() for c in args.cubes.split(",")]
+    try:
+        variations = select_variations(args.env, args.variations, cubes)
+        from skills.sim.blocks import TabletopBlocks
+        if args.env == "blocks":
+            TabletopBlocks.check_cubes(cubes)
+    except ValueError as e:
+        raise PlanningInputError(str(e))
+    setup = env_args(args.env, args.robot, args.camera_size or 128, not args.no_depth, args.eye_in_hand, cubes,
+                     not args.no_render)
+    result = collect(args.out, setup, variations, args.episodes, args.workers, args.seed)
+    if args.json:
+        print(json.dumps(result))
+    elif result.get("already"):
+        print(f"{args.out} already complete; nothing to do")
+    else:
+        print(f"wrote {args.out}: {result['written']} episodes collected now ({result['successes']} successful), "
+              f"{result['skipped']} kept from an earlier run")
+    return SUCCESS
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="tamp", description="Object-centric task planning with learned "
                                      "heuristics and skills.\n" + DESCRIPTION.split("\n", 1)[1],
@@ -317,17 +388,22 @@ def build_parser() -> argparse.ArgumentParser:
     _add_generate_parser(sub)
     _add_train_gnn_parser(sub)
     _add_benchmark_parser(sub)
+    _add_collect_parser(sub)
     return parser
 
 
 def main(argv=None) -> int:
     from planner.hgn.checkpoint import CheckpointError
+    from skills.dataset import DatasetError
     args = build_parser().parse_args(argv)
     try:
         code = args.run(args)
     except CheckpointError as e:
         print(f"tamp {args.command}: bad checkpoint: {e}", file=sys.stderr)
         code = BAD_CHECKPOINT
+    except DatasetError as e:
+        print(f"tamp {args.command}: bad dataset: {e}", file=sys.stderr)
+        code = BAD_DATASET
     except UnsupportedFeatureError as e:
         print(f"tamp {args.command}: unsupported: {e}", file=sys.stderr)
         code = UNSUPPORTED

@@ -7,5 +7,6 @@ OUT_OF_TIME = 23
 BAD_INPUT = 31
 UNSUPPORTED = 34
 BAD_CHECKPOINT = 35  # missing, corrupt or incompatible model checkpoint
+BAD_DATASET = 36  # missing, unreadable or foreign episode dataset
 
 EXIT_OF_STATUS = {"solved": SUCCESS, "unsolvable": UNSOLVABLE, "memory": OUT_OF_MEMORY, "timeout": OUT_OF_TIME}

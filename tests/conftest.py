@@ -5,6 +5,8 @@ from pathlib import Path
 
 import pytest
 
+os.environ.setdefault("MUJOCO_GL", "egl")  # headless off-screen rendering for the simulation tests
+
 from domains import ROOT as DOMAINS
 
 REPO = Path(__file__).resolve().parents[1]

@@ -1,0 +1,1 @@
+"""Manipulation skills: simulation, scripted expert, datasets (and, later, learned policies)."""

@@ -1,0 +1,104 @@
+"""One scripted pick-and-place episode: a scene that fits the command, the expert, the record.
+
+`run_episode` returns the arrays a dataset stores (observations, actions,
+simulator states, phases, ground-truth boxes) and the outcome by the thesis'
+metrics. Images are rendered only when `render` is set.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from skills.checks import EpisodeMonitor, SkillOutcome
+from skills.commands import Command
+from skills.scripted import ScriptedExpert
+from skills.sim.blocks import TabletopBlocks
+
+MAX_STEPS = 400
+SETTLE_STEPS = 10
+BOX_LABELS = ("target", "no-target", "target-place", "no-target-place")
+
+
+@dataclass
+class Episode:
+    command: Command
+    object_names: list[str]
+    labels: list[str]  # one of BOX_LABELS per object
+    steps: dict[str, list] = field(default_factory=dict)  # key -> one entry per step
+    outcome: SkillOutcome | None = None
+
+    def arrays(self) -> dict[str, np.ndarray]:
+        return {k: np.asarray(v) for k, v in self.steps.items()}
+
+
+def start_episode(env, variation: str, seed: int) -> Command:
+    """Reset `env` to a random scene where the variation's command applies; return that command."""
+    env_name, pick, place = variation.split("/")
+    rng = np.random.default_rng(seed)
+    env.rng = rng  # the env's own scene sampling draws from env.rng
+    np.random.seed(seed % 2**32)  # robosuite's initial joint noise draws from the global generator
+    if isinstance(env, TabletopBlocks):
+        while True:
+            towers, slots = env.random_scene()
+            tops = [t[-1] for t in towers]
+            fits = place in tops if place != "slot" else len(towers) < len(env.fixed_places)
+            if pick in tops and fits:
+                break
+        env.set_scene(towers, slots)
+    env.reset()
+    if place == "slot":
+        free = env.free_slots()
+        place = free[int(rng.integers(len(free)))]
+    return Command(env_name, pick, place)
+
+
+def object_labels(env, command: Command) -> list[str]:
+    """Semantic box labels: target / no-target for movable objects, target-place / no-target-place for places."""
+    labels = []
+    for name in env.object_names():
+        is_place = name in env.fixed_places or (command.place_kind == "cube" and name == command.place)
+        if name == command.pick:
+            labels.append("target")
+        elif is_place:
+            labels.append("target-place" if name == command.place else "no-target-place")
+        else:
+            labels.append("no-target")
+    return labels
+
+
+def run_episode(env, variation: str, seed: int, render: bool = True, depth: bool = True,
+                max_steps: int = MAX_STEPS) -> Episode:
+    """Run the scripted expert on a fresh scene of `variation`; record every step."""
+    command = start_episode(env, variation, seed)
+    expert = ScriptedExpert(env, command)
+    monitor = EpisodeMonitor(env, command)
+    episode = Episode(command, env.object_names(), object_labels(env, command))
+    record = episode.steps
+    while not expert.done and len(record.get("actions", [])) < max_steps:
+        env.sim.forward()  # positions after mj_step lag qpos by one substep; record the state's own
+        _append(record, "states", env.flat_state())
+        for key, value in env.proprioception().items():
+            _append(record, f"obs/{key}", value)
+        if render:
+            for camera in env.camera_names:
+                frame = env.camera_image(camera, depth=depth)
+                _append(record, f"obs/{camera}_image", frame["rgb"])
+                if depth:
+                    _append(record, f"obs/{camera}_depth", frame["depth"])
+                _append(record, f"boxes/{camera}", env.ground_truth_boxes(camera))
+        action, phase = expert.act()
+        _append(record, "actions", action)
+        _append(record, "phases", phase)
+        env.step(action)
+        monitor.update()
+    hold = np.zeros(env.action_dim)
+    hold[-1] = -1.0
+    for _ in range(SETTLE_STEPS):
+        env.step(hold)
+    episode.outcome = monitor.finish()
+    return episode
+
+
+def _append(record: dict, key: str, value) -> None:
+    record.setdefault(key, []).append(value)

@@ -1,0 +1,97 @@
+"""Episode datasets: robomimic layout, exact replay, kill-and-resume, bad input."""
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from skills import dataset
+from skills.episodes import run_episode
+from skills.replay import replay_frames
+from skills.sim import make_env
+
+TAMP = [sys.executable, "-m", "tamp.cli"]
+
+
+def test_rendered_episode_round_trips_and_replays_exactly(tmp_path):
+    from skills.collect import env_args
+
+    args = env_args("blocks", "ur5e", 32, True, False, ["red", "green", "blue"], True)
+    env = make_env("blocks", robot="ur5e", cubes=args["cubes"], camera_size=32, seed=0)
+    episode = run_episode(env, "blocks/red/slot", seed=5)
+    out = tmp_path / "d.hdf5"
+    dataset.write_part(out, 0, episode, seed=5)
+    dataset.assemble(out, 1, args)
+    assert not dataset.parts_dir(out).exists()
+    ep = dataset.read_episode(out, 0)
+    T = ep["attrs"]["num_samples"]
+    assert ep["actions"].shape == (T, 7) and ep["phases"].shape == (T,) and ep["dones"][-1] == 1
+    assert ep["obs/front_image"].shape == (T, 32, 32, 3) and ep["obs/front_image"].dtype == np.uint8
+    assert ep["obs/front_depth"].shape == (T, 32, 32) and ep["obs/robot0_joint_pos"].shape == (T, 6)
+    names = ep["attrs"]["object_names"]
+    assert ep["boxes/front"].shape == (T, len(names), 4)
+    labels = dict(zip(names, ep["attrs"]["labels"]))
+    assert labels["red"] == "target" and labels[ep["attrs"]["command"]["place"]] == "target-place"
+    assert list(labels.values()).count("target-place") == 1
+    assert ep["attrs"]["success"] is True or ep["attrs"]["success"] == 1
+    for t in (0, T // 2, T - 1):  # the stored state reproduces the stored boxes and pixels
+        env.restore_state(ep["states"][t])
+        np.testing.assert_allclose(env.ground_truth_boxes(), ep["boxes/front"][t], atol=1e-4)
+        diff = np.abs(env.camera_image(depth=False)["rgb"].astype(int) - ep["obs/front_image"][t])
+        assert diff.mean() < 1.0
+    env.close()
+    frames = replay_frames(out, 0)
+    assert len(frames) == T and frames[0].shape == (32, 32, 3)
+    with h5py.File(out) as f:
+        assert list(f["mask"]) == ["blocks.red.slot"] and list(f["mask/blocks.red.slot"]) == [b"demo_0"]
+
+
+def test_collection_killed_midway_resumes_and_reads_back_whole(tmp_path):
+    out = tmp_path / "pp.hdf5"
+    cmd = TAMP + ["collect", "--env", "pick-place", "--robot", "panda", "--variations", "1,6",
+                  "--episodes", "4", "--no-render", "--seed", "3", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL)
+    parts = dataset.parts_dir(out)
+    deadline = time.time() + 120
+    while not list(parts.glob("demo_*.hdf5")) and time.time() < deadline:
+        time.sleep(0.2)
+    proc.kill()
+    proc.wait()
+    kept = len(list(parts.glob("demo_*.hdf5")))
+    assert 1 <= kept < 4 and not out.exists()
+    (parts / "demo_3.hdf5").write_bytes(b"half-written")  # a torn file must be redone, not trusted
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert f"{kept} kept from an earlier run" in done.stdout
+    info = dataset.summary(out)
+    assert info["episodes"] == 4 and info["success_rate"] == 1.0
+    assert info["variations"] == {"pick-place/red_box/bin0": 2, "pick-place/green_box/bin1": 2}
+    for i in range(4):
+        ep = dataset.read_episode(out, i)
+        T = ep["attrs"]["num_samples"]
+        assert len(ep["actions"]) == len(ep["states"]) == len(ep["obs/robot0_joint_pos"]) == T > 50
+        assert ep["attrs"]["seed"] == 3 * 1_000_003 + i
+    again = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    assert again.returncode == 0 and "nothing to do" in again.stdout
+
+
+@pytest.mark.parametrize("argv,code,message", [
+    (["collect", "info", "missing.hdf5"], 36, "no such dataset"),
+    (["collect", "info", "{junk}"], 36, "not a readable HDF5 file"),
+    (["collect", "--env", "pick-place", "--variations", "17", "--out", "x.hdf5"], 31, "unknown variation"),
+    (["collect", "--cubes", "red,pink,blue", "--out", "x.hdf5"], 31, "cubes must be"),
+    (["collect", "--episodes", "0", "--out", "x.hdf5"], 2, "must be > 0"),
+])
+def test_collect_bad_input_is_one_line_and_a_distinct_exit_code(tmp_path, argv, code, message):
+    junk = tmp_path / "junk.hdf5"
+    junk.write_text("not hdf5")
+    argv = [a.replace("{junk}", str(junk)) for a in argv]
+    done = subprocess.run(TAMP + argv, capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert done.returncode == code
+    assert message in done.stderr
+    if code != 2:
+        lines = [line for line in done.stderr.splitlines() if line.startswith("tamp ")]
+        assert len(lines) == 1 and "Traceback" not in done.stderr
+    assert not (tmp_path / "x.hdf5").exists()
