@@ -26,8 +26,8 @@ def draw_box(image: np.ndarray, box, colour, thickness: int = 1) -> None:
 
 
 def replay_frames(path: Path, index: int, camera: str = "front", size: int | None = None,
-                  boxes: bool = True) -> list[np.ndarray]:
-    """Frames of episode `index` re-rendered from its states, boxes drawn in their label colours."""
+                  boxes: bool = True, stride: int = 1) -> list[np.ndarray]:
+    """Frames of episode `index` re-rendered from every `stride`-th state, boxes drawn in their label colours."""
     from skills.collect import make_env_from_args
 
     episode = dataset.read_episode(path, index)
@@ -38,7 +38,7 @@ def replay_frames(path: Path, index: int, camera: str = "front", size: int | Non
     env.reset()
     labels = episode["attrs"]["labels"]
     frames = []
-    for state in episode["states"]:
+    for state in episode["states"][::stride]:
         env.restore_state(state)
         frame = env.camera_image(camera, depth=False)["rgb"].copy()
         if boxes:

@@ -332,6 +332,7 @@ def _add_collect_parser(sub):
     p.add_argument("--out", type=Path, help="(run) the dataset file to write")
     p.add_argument("--episode", type=int, default=0, help="(replay) episode index")
     p.add_argument("--video", type=Path, help="(replay) output .mp4 or .gif")
+    p.add_argument("--stride", type=_positive(int), default=1, help="(replay) keep every STRIDE-th frame")
     p.add_argument("--json", action="store_true", help="(run, info) print a JSON summary")
     p.set_defaults(run=cmd_collect)
 
@@ -349,8 +350,9 @@ def cmd_collect(args) -> int:
         if args.video is None:
             raise PlanningInputError("collect replay needs --video OUT.mp4")
         from skills.replay import replay_frames, write_video
-        frames = replay_frames(args.dataset, args.episode, size=args.camera_size)
-        print(f"wrote {write_video(frames, args.video)} ({len(frames)} frames)")
+        frames = replay_frames(args.dataset, args.episode, size=args.camera_size, stride=args.stride)
+        fps = max(1, round(20 / args.stride))
+        print(f"wrote {write_video(frames, args.video, fps)} ({len(frames)} frames)")
         return SUCCESS
     from skills.collect import collect, env_args
     from skills.commands import select_variations

@@ -1,7 +1,14 @@
 """robosuite environments of the project. Importing this package registers them with
 `robosuite.make` (robosuite registers every `ManipulationEnv` subclass on definition)."""
-from skills.sim.blocks import TabletopBlocks
-from skills.sim.pick_place import PickPlaceBins
+import importlib.util
+
+# Mesa's software OpenGL (llvmpipe, behind MUJOCO_GL=egl) and triton (which torch imports lazily,
+# e.g. from torch.optim) carry different LLVMs: importing triton after an EGL context exists
+# segfaults the process. Loading it first is safe, so do that wherever it is installed.
+if importlib.util.find_spec("triton") is not None:
+    import triton  # noqa: F401
+from skills.sim.blocks import TabletopBlocks  # noqa: E402
+from skills.sim.pick_place import PickPlaceBins  # noqa: E402
 
 ENVS = {"blocks": TabletopBlocks, "pick-place": PickPlaceBins}
 
