@@ -44,12 +44,13 @@ def _init_worker(args: dict) -> None:
 
 
 def _collect_one(job: tuple) -> tuple[int, bool, int]:
-    from skills.episodes import run_episode
+    from skills.episodes import run_episode_retrying
 
     out, index, variation, seed = job
     args = _WORKER["args"]
-    episode = run_episode(_WORKER["env"], variation, seed, render=args["render"], depth=args["depth"])
-    dataset.write_part(Path(out), index, episode, seed)
+    episode, used, sim_errors = run_episode_retrying(_WORKER["env"], variation, seed,
+                                                     render=args["render"], depth=args["depth"])
+    dataset.write_part(Path(out), index, episode, used, sim_errors)
     return index, bool(episode.outcome.success), len(episode.steps["actions"])
 
 

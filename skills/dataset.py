@@ -4,7 +4,7 @@ Final file::
 
     data/                     attrs: env_args (JSON), total (steps), episodes, format
       demo_<i>/               attrs: num_samples, variation, command (JSON), success,
-                                     outcome (JSON), seed, object_names, labels, phase_names
+                                     outcome (JSON), seed, sim_errors, object_names, labels, phase_names
         actions   (T, 7)      float32, the arm's normalised OSC_POSE deltas + gripper
         states    (T, S)      float64, flattened MuJoCo state for exact replay
         rewards, dones (T,)
@@ -41,8 +41,10 @@ def parts_dir(out: Path) -> Path:
     return Path(str(out) + ".parts")
 
 
-def write_part(out: Path, index: int, episode, seed: int) -> Path:
-    """Write one episode atomically as `<out>.parts/demo_<index>.hdf5`."""
+def write_part(out: Path, index: int, episode, seed: int, sim_errors: int = 0) -> Path:
+    """Write one episode atomically as `<out>.parts/demo_<index>.hdf5`.
+
+    `seed` is the seed the episode ran with; `sim_errors` how many earlier tries MuJoCo aborted."""
     from skills.scripted import PHASES
 
     folder = parts_dir(out)
@@ -53,7 +55,7 @@ def write_part(out: Path, index: int, episode, seed: int) -> Path:
     with h5py.File(tmp, "w") as f:
         g = f.create_group(f"demo_{index}")
         n = len(arrays["actions"])
-        g.attrs.update(num_samples=n, variation=episode.command.variation, seed=seed,
+        g.attrs.update(num_samples=n, variation=episode.command.variation, seed=seed, sim_errors=sim_errors,
                        command=json.dumps(episode.command.to_dict()), success=bool(episode.outcome.success),
                        outcome=json.dumps(episode.outcome.to_dict()),
                        object_names=json.dumps(episode.object_names), labels=json.dumps(episode.labels),

@@ -17,6 +17,7 @@ from skills.sim.blocks import TabletopBlocks
 
 MAX_STEPS = 400
 SETTLE_STEPS = 10
+RETRY_SEED_STRIDE = 1_000_000_007
 BOX_LABELS = ("target", "no-target", "target-place", "no-target-place")
 
 
@@ -98,6 +99,26 @@ def run_episode(env, variation: str, seed: int, render: bool = True, depth: bool
         env.step(hold)
     episode.outcome = monitor.finish()
     return episode
+
+
+def run_episode_retrying(env, variation: str, seed: int, attempts: int = 3, **kwargs) -> tuple[Episode, int, int]:
+    """`run_episode`, retried on a fresh scene when MuJoCo aborts the step.
+
+    MuJoCo 3.9's box-box collider can return more contacts than it allows for
+    two nearly face-aligned cubes (``mj_narrowphase: collision function returned
+    9 contacts``) and raises a FatalError. The episode is then rerun with seed
+    ``seed + k * RETRY_SEED_STRIDE``. Returns (episode, seed used, simulator errors).
+    """
+    import mujoco
+
+    for attempt in range(attempts):
+        used = seed + attempt * RETRY_SEED_STRIDE
+        try:
+            return run_episode(env, variation, used, **kwargs), used, attempt
+        except mujoco.FatalError:
+            if attempt == attempts - 1:
+                raise
+    raise AssertionError("unreachable")
 
 
 def _append(record: dict, key: str, value) -> None:

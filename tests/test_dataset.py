@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from skills import dataset
-from skills.episodes import run_episode
+from skills.episodes import RETRY_SEED_STRIDE, run_episode
 from skills.replay import replay_frames
 from skills.sim import make_env
 
@@ -72,7 +72,7 @@ def test_collection_killed_midway_resumes_and_reads_back_whole(tmp_path):
         ep = dataset.read_episode(out, i)
         T = ep["attrs"]["num_samples"]
         assert len(ep["actions"]) == len(ep["states"]) == len(ep["obs/robot0_joint_pos"]) == T > 50
-        assert ep["attrs"]["seed"] == 3 * 1_000_003 + i
+        assert (ep["attrs"]["seed"] - (3 * 1_000_003 + i)) % RETRY_SEED_STRIDE == 0
     again = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
     assert again.returncode == 0 and "nothing to do" in again.stdout
 

@@ -32,7 +32,8 @@ METRICS = ("reached", "picked", "success", "reached_wrong", "picked_wrong", "suc
 
 def outcomes(path: Path) -> list[dict]:
     with dataset.open_dataset(path) as f:
-        return [json.loads(g.attrs["outcome"]) for g in f["data"].values()]
+        return [dict(json.loads(g.attrs["outcome"]), sim_errors=int(g.attrs["sim_errors"]))
+                for g in f["data"].values()]
 
 
 def timed_collect(path: Path, args: dict, episodes: int, workers: int, seed: int) -> float | None:
@@ -68,6 +69,7 @@ def main() -> None:
             touts = outcomes(tpath)
             row = {"env": env, "robot": robot, "episodes": len(outs),
                    **{m: float(np.mean([o[m] for o in outs])) for m in METRICS},
+                   "sim_errors": int(sum(o["sim_errors"] for o in outs + touts)),
                    "steps_mean": float(np.mean([o["steps"] for o in outs])),
                    "steps_std": float(np.std([o["steps"] for o in outs])),
                    "rendered_episodes": len(touts),
@@ -89,10 +91,12 @@ def write_table(rows: list[dict], opts) -> None:
         f"Machine: {machine}, CPU only, MuJoCo software rendering (EGL / Mesa)  ",
         f"Success: {opts.episodes} random commands per env and robot, variations cycled evenly, no images. "
         f"Throughput: {opts.throughput_episodes} episodes rendered as `tamp collect` stores them "
-        f"(front camera 128x128 RGB + depth every step), {opts.workers} worker processes.", "",
+        f"(front camera 128x128 RGB + depth every step), {opts.workers} worker processes. "
+        "'sim errors': tries MuJoCo aborted (box-box contact overflow), rerun on a fresh scene.", "",
         "| env | robot | episodes | reached | picked | success | reached wrong | picked wrong | "
-        "success wrong obj. | place wrong | steps (mean ± std) | rendered: success | episodes / min | MB / episode |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "success wrong obj. | place wrong | steps (mean ± std) | rendered: success | episodes / min | MB / episode "
+        "| sim errors |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         rate = "n/a (resumed)" if r["episodes_per_minute"] is None else f"{r['episodes_per_minute']:.1f}"
@@ -100,7 +104,7 @@ def write_table(rows: list[dict], opts) -> None:
             f"| {r['env']} | {r['robot']} | {r['episodes']} | "
             + " | ".join(f"{100 * r[m]:.1f}%" for m in METRICS)
             + f" | {r['steps_mean']:.0f} ± {r['steps_std']:.0f} | {100 * r['rendered_success']:.0f}% "
-            f"({r['rendered_episodes']}) | {rate} | {r['rendered_mb_per_episode']:.2f} |")
+            f"({r['rendered_episodes']}) | {rate} | {r['rendered_mb_per_episode']:.2f} | {r['sim_errors']} |")
     (opts.out / "table.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
