@@ -59,6 +59,7 @@ def collect(out: Path, args: dict, variations: list[str], episodes: int, workers
     """Collect the missing episodes of `out` and assemble it; returns counts for the caller to print."""
     if out.exists():
         return {"written": 0, "skipped": episodes, "path": str(out), "already": True}
+    dataset.claim_parts(out, {"env_args": args, "variations": variations, "episodes": episodes, "seed": seed})
     done = dataset.finished_parts(out)
     jobs = [(str(out), i, variations[i % len(variations)], episode_seed(seed, i))
             for i in range(episodes) if i not in done]

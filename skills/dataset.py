@@ -4,13 +4,16 @@ Final file::
 
     data/                     attrs: env_args (JSON), total (steps), episodes, format
       demo_<i>/               attrs: num_samples, variation, command (JSON), success,
-                                     outcome (JSON), seed, sim_errors, object_names, labels, phase_names
+                                     outcome (JSON), seed, sim_errors, object_names, labels, phase_names,
+                                     camera_intrinsics (JSON: camera -> 3x3 K)
         actions   (T, 7)      float32, the arm's normalised OSC_POSE deltas + gripper
         states    (T, S)      float64, flattened MuJoCo state for exact replay
         rewards, dones (T,)
         phases    (T,)        int8, index into phase_names
         obs/<key> (T, ...)    <camera>_image uint8 (H, W, 3), <camera>_depth float32 metres,
-                              robot0_joint_pos, robot0_gripper_qpos, robot0_eef_pos
+                              <camera>_extrinsics float32 (4, 4) camera-to-world (optical axes:
+                              x right, y down, z forward), robot0_joint_pos, robot0_gripper_qpos,
+                              robot0_eef_pos
         boxes/<camera> (T, N, 4) float32 ground-truth [x1, y1, x2, y2] per object_names
     mask/<variation>          names of the episodes of one command variation (robomimic filter keys;
                               the variation's "/" written as ".")
@@ -59,6 +62,7 @@ def write_part(out: Path, index: int, episode, seed: int, sim_errors: int = 0) -
                        command=json.dumps(episode.command.to_dict()), success=bool(episode.outcome.success),
                        outcome=json.dumps(episode.outcome.to_dict()),
                        object_names=json.dumps(episode.object_names), labels=json.dumps(episode.labels),
+                       camera_intrinsics=json.dumps(episode.intrinsics),
                        phase_names=json.dumps(list(PHASES)))
         g.create_dataset("actions", data=arrays["actions"].astype(np.float32))
         g.create_dataset("states", data=arrays["states"])
@@ -72,6 +76,23 @@ def write_part(out: Path, index: int, episode, seed: int, sim_errors: int = 0) -
         g.attrs["complete"] = True
     os.replace(tmp, final)
     return final
+
+
+def claim_parts(out: Path, settings: dict) -> None:
+    """Record the settings of a collection in its parts folder, or check that a resumed run uses the same."""
+    folder = parts_dir(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / "settings.json"
+    if path.exists():
+        earlier = json.loads(path.read_text())
+        if earlier != json.loads(json.dumps(settings)):
+            changed = sorted(k for k in settings if earlier.get(k) != json.loads(json.dumps(settings[k])))
+            raise DatasetError(f"{folder}: started with other settings ({', '.join(changed)} differ); "
+                               "rerun with the same options or remove the folder")
+        return
+    tmp = folder / ".settings.json.tmp"
+    tmp.write_text(json.dumps(settings, indent=1))
+    os.replace(tmp, path)
 
 
 def finished_parts(out: Path) -> set[int]:

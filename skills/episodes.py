@@ -26,6 +26,7 @@ class Episode:
     command: Command
     object_names: list[str]
     labels: list[str]  # one of BOX_LABELS per object
+    intrinsics: dict[str, list] = field(default_factory=dict)  # camera -> 3x3 K of the rendered images
     steps: dict[str, list] = field(default_factory=dict)  # key -> one entry per step
     outcome: SkillOutcome | None = None
 
@@ -74,7 +75,8 @@ def run_episode(env, variation: str, seed: int, render: bool = True, depth: bool
     command = start_episode(env, variation, seed)
     expert = ScriptedExpert(env, command)
     monitor = EpisodeMonitor(env, command)
-    episode = Episode(command, env.object_names(), object_labels(env, command))
+    episode = Episode(command, env.object_names(), object_labels(env, command),
+                      intrinsics={c: env.camera_model(c)[0].tolist() for c in env.camera_names} if render else {})
     record = episode.steps
     while not expert.done and len(record.get("actions", [])) < max_steps:
         env.sim.forward()  # positions after mj_step lag qpos by one substep; record the state's own
@@ -88,6 +90,7 @@ def run_episode(env, variation: str, seed: int, render: bool = True, depth: bool
                 if depth:
                     _append(record, f"obs/{camera}_depth", frame["depth"])
                 _append(record, f"boxes/{camera}", env.ground_truth_boxes(camera))
+                _append(record, f"obs/{camera}_extrinsics", env.camera_model(camera)[1].astype(np.float32))
         action, phase = expert.act()
         _append(record, "actions", action)
         _append(record, "phases", phase)

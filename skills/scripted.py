@@ -52,10 +52,11 @@ class ScriptedExpert:
         pos, _ = self.env.object_pose(name)
         return pos[2] + self.env.object_half_size(name)[2]
 
-    def _travel_z(self) -> float:
+    def _travel_z(self, carrying: bool = True) -> float:
+        """End-effector height that clears every other object (and, carrying, the carried one too)."""
         tops = [self._top(n) for n in self.env.movable if n != self.command.pick]
         tops += [p.center[2] + p.half_size[2] for p in self.env.fixed_places.values()]
-        carried = 2 * self.env.object_half_size(self.command.pick)[2]
+        carried = 2 * self.env.object_half_size(self.command.pick)[2] if carrying else 0.0
         return max(tops) + carried + TRAVEL_CLEARANCE
 
     def _place_center(self) -> np.ndarray:
@@ -76,7 +77,8 @@ class ScriptedExpert:
         name = PHASES[self.phase]
         obj, _ = self.env.object_pose(self.command.pick)
         if name == "approach":
-            return np.array([obj[0], obj[1], self._top(self.command.pick) + HOVER]), -1.0, 0.01
+            hover = max(self._top(self.command.pick) + HOVER, self._travel_z(carrying=False))
+            return np.array([obj[0], obj[1], hover]), -1.0, 0.01
         grasp_at = np.array([obj[0], obj[1], self._top(self.command.pick) - GRASP_DEPTH])
         if name == "descend":
             return grasp_at, -1.0, 0.006

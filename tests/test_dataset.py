@@ -30,6 +30,9 @@ def test_rendered_episode_round_trips_and_replays_exactly(tmp_path):
     assert ep["actions"].shape == (T, 7) and ep["phases"].shape == (T,) and ep["dones"][-1] == 1
     assert ep["obs/front_image"].shape == (T, 32, 32, 3) and ep["obs/front_image"].dtype == np.uint8
     assert ep["obs/front_depth"].shape == (T, 32, 32) and ep["obs/robot0_joint_pos"].shape == (T, 6)
+    K = np.array(ep["attrs"]["camera_intrinsics"]["front"])
+    assert K.shape == (3, 3) and K[0, 2] == K[1, 2] == 16.0  # principal point at the centre of 32 px
+    assert ep["obs/front_extrinsics"].shape == (T, 4, 4)
     names = ep["attrs"]["object_names"]
     assert ep["boxes/front"].shape == (T, len(names), 4)
     labels = dict(zip(names, ep["attrs"]["labels"]))
@@ -75,6 +78,16 @@ def test_collection_killed_midway_resumes_and_reads_back_whole(tmp_path):
         assert (ep["attrs"]["seed"] - (3 * 1_000_003 + i)) % RETRY_SEED_STRIDE == 0
     again = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
     assert again.returncode == 0 and "nothing to do" in again.stdout
+
+
+def test_resuming_with_other_settings_is_refused(tmp_path):
+    out = tmp_path / "d.hdf5"
+    dataset.claim_parts(out, {"env_args": {"robot": "ur5e"}, "seed": 0})
+    dataset.claim_parts(out, {"env_args": {"robot": "ur5e"}, "seed": 0})  # the same run again: fine
+    done = subprocess.run(TAMP + ["collect", "--robot", "ur5e", "--episodes", "2", "--no-render",
+                                  "--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 36
+    assert "started with other settings (env_args, episodes, variations differ)" in done.stderr
 
 
 @pytest.mark.parametrize("argv,code,message", [

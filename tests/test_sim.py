@@ -126,6 +126,19 @@ def test_checks_flag_the_wrong_object():
     env.close()
 
 
+def test_envs_are_registered_with_robosuite_and_render_the_wrist_camera():
+    import robosuite
+
+    env = robosuite.make("PickPlaceBins", robot="ur5e", eye_in_hand=True, camera_size=48)
+    env.reset()
+    frame = env.camera_image("robot0_eye_in_hand")
+    assert frame["rgb"].shape == (48, 48, 3) and frame["depth"].shape == (48, 48)
+    K, pose = env.camera_model("robot0_eye_in_hand")
+    assert np.linalg.norm(pose[:3, 3] - env.eef_pos()) < 0.25  # the wrist camera rides on the arm
+    assert env.proprioception()["robot0_joint_pos"].shape == (6,)
+    env.close()
+
+
 def test_variations_and_their_selection():
     assert len(variations("pick-place")) == 16
     assert variations("pick-place")[5] == "pick-place/green_box/bin1"  # box i, bin j -> 4 i + j + 1

@@ -24,6 +24,8 @@ XY_NOISE = 0.008
 class TabletopBlocks(TabletopEnv):
     """Cubes named by colour (`cubes`), in towers on slots. Set the next scene with `set_scene`."""
 
+    front_camera = dict(pos=(0.42, 0.0, 1.24), target=(-0.04, 0.0, 0.86), fovy=55.0)  # slots and a 6-tower fit
+
     def __init__(self, cubes=("red", "green", "blue", "yellow"), **kwargs):
         self.check_cubes(cubes)
         self.cubes = list(cubes)

@@ -9,6 +9,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from skills.sim.camera import box_corners
+
 COLOURS: dict[str, tuple[float, float, float, float]] = {
     "red": (0.85, 0.1, 0.1, 1.0),
     "green": (0.1, 0.7, 0.15, 1.0),
@@ -29,8 +31,6 @@ class FixedPlace:
     half_size: tuple[float, float, float]
 
     def corners(self) -> np.ndarray:
-        from skills.sim.camera import box_corners
-
         return box_corners(self.center, self.half_size, np.eye(3))
 
     def contains_xy(self, point, margin: float = 0.0) -> bool:

@@ -19,7 +19,6 @@ from skills.sim.objects import FixedPlace
 
 ROBOTS = {"ur5e": ("UR5e", "Robotiq85Gripper"), "panda": ("Panda", "PandaGripper")}
 TABLE_TOP_Z = 0.8
-FRONT_CAMERA = dict(pos=(0.5, 0.0, 1.3), target=(-0.03, 0.0, 0.8), fovy=50.0)
 EYE_IN_HAND = "robot0_eye_in_hand"
 
 
@@ -31,6 +30,7 @@ class TabletopEnv(ManipulationEnv):
     """
 
     table_full_size = (0.8, 1.0, 0.05)
+    front_camera = dict(pos=(0.5, 0.0, 1.3), target=(-0.03, 0.0, 0.8), fovy=50.0)  # facing the robot
 
     def __init__(self, robot: str = "ur5e", camera_size: int = 128, eye_in_hand: bool = False,
                  seed: int | None = None, control_freq: int = 20, horizon: int = 500):
@@ -60,9 +60,9 @@ class TabletopEnv(ManipulationEnv):
         arena = TableArena(table_full_size=self.table_full_size, table_friction=(1.0, 5e-3, 1e-4),
                            table_offset=(0, 0, TABLE_TOP_Z))
         arena.set_origin([0, 0, 0])
-        arena.set_camera("front", pos=FRONT_CAMERA["pos"],
-                         quat=cam.look_at_quat(FRONT_CAMERA["pos"], FRONT_CAMERA["target"]),
-                         camera_attribs={"fovy": str(FRONT_CAMERA["fovy"])})
+        front = self.front_camera
+        arena.set_camera("front", pos=front["pos"], quat=cam.look_at_quat(front["pos"], front["target"]),
+                         camera_attribs={"fovy": str(front["fovy"])})
         self.movable = self._make_objects()
         self._add_fixed_places(arena)
         self.model = ManipulationTask(mujoco_arena=arena, mujoco_robots=[robot_model],
