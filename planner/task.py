@@ -8,6 +8,7 @@ word ``f // 64``).
 """
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Sequence
 
@@ -113,6 +114,17 @@ class Task:
 
     def initial_state(self) -> np.ndarray:
         return self.pack(self.init)
+
+    def with_init(self, fact_names) -> "Task":
+        """The same task from another initial state, given as fact names.
+
+        Raises KeyError naming a fact this grounding does not have."""
+        index = {name: i for i, name in enumerate(self.facts)}
+        missing = [f for f in fact_names if f not in index]
+        if missing:
+            raise KeyError(f"facts not in the grounded task: {', '.join(sorted(missing))}")
+        init = _frozen(np.asarray(sorted({index[f] for f in fact_names}), dtype=np.int64))
+        return dataclasses.replace(self, init=init)
 
     def masks(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per-operator precondition, add and delete bitsets, shape (n_ops, n_words)."""

@@ -29,7 +29,8 @@ class Command:
         return "bin" if self.place.startswith("bin") else "cube"
 
     def text(self) -> str:
-        where = {"cube": f"on cube {self.place}", "slot": f"on free slot {self.place}",
+        slot = "a free slot" if self.place == "slot" else f"free slot {self.place}"
+        where = {"cube": f"on cube {self.place}", "slot": f"on {slot}",
                  "bin": f"into {self.place}"}[self.place_kind]
         return f"pick {self.pick}, place it {where}"
 

@@ -73,35 +73,51 @@ def run_episode(env, variation: str, seed: int, render: bool = True, depth: bool
                 max_steps: int = MAX_STEPS) -> Episode:
     """Run the scripted expert on a fresh scene of `variation`; record every step."""
     command = start_episode(env, variation, seed)
-    expert = ScriptedExpert(env, command)
-    monitor = EpisodeMonitor(env, command)
     episode = Episode(command, env.object_names(), object_labels(env, command),
                       intrinsics={c: env.camera_model(c)[0].tolist() for c in env.camera_names} if render else {})
-    record = episode.steps
-    while not expert.done and len(record.get("actions", [])) < max_steps:
-        env.sim.forward()  # positions after mj_step lag qpos by one substep; record the state's own
-        _append(record, "states", env.flat_state())
-        for key, value in env.proprioception().items():
-            _append(record, f"obs/{key}", value)
-        if render:
-            for camera in env.camera_names:
-                frame = env.camera_image(camera, depth=depth)
-                _append(record, f"obs/{camera}_image", frame["rgb"])
-                if depth:
-                    _append(record, f"obs/{camera}_depth", frame["depth"])
-                _append(record, f"boxes/{camera}", env.ground_truth_boxes(camera))
-                _append(record, f"obs/{camera}_extrinsics", env.camera_model(camera)[1].astype(np.float32))
+    episode.outcome = execute_command(env, command, episode.steps, render, depth, max_steps)
+    return episode
+
+
+def execute_command(env, command: Command, record: dict | None = None, render: bool = False,
+                    depth: bool = True, max_steps: int = MAX_STEPS) -> SkillOutcome:
+    """Run the scripted expert for `command` from the env's current state, then let the scene settle.
+
+    With `record`, every step's state, proprioception, (rendered) observations, boxes,
+    action and phase are appended to it."""
+    expert = ScriptedExpert(env, command)
+    monitor = EpisodeMonitor(env, command)
+    steps = 0
+    while not expert.done and steps < max_steps:
+        if record is not None:
+            _record_step(env, record, render, depth)
         action, phase = expert.act()
-        _append(record, "actions", action)
-        _append(record, "phases", phase)
+        if record is not None:
+            _append(record, "actions", action)
+            _append(record, "phases", phase)
         env.step(action)
         monitor.update()
+        steps += 1
     hold = np.zeros(env.action_dim)
     hold[-1] = -1.0
     for _ in range(SETTLE_STEPS):
         env.step(hold)
-    episode.outcome = monitor.finish()
-    return episode
+    return monitor.finish()
+
+
+def _record_step(env, record: dict, render: bool, depth: bool) -> None:
+    env.sim.forward()  # positions after mj_step lag qpos by one substep; record the state's own
+    _append(record, "states", env.flat_state())
+    for key, value in env.proprioception().items():
+        _append(record, f"obs/{key}", value)
+    if render:
+        for camera in env.camera_names:
+            frame = env.camera_image(camera, depth=depth)
+            _append(record, f"obs/{camera}_image", frame["rgb"])
+            if depth:
+                _append(record, f"obs/{camera}_depth", frame["depth"])
+            _append(record, f"boxes/{camera}", env.ground_truth_boxes(camera))
+            _append(record, f"obs/{camera}_extrinsics", env.camera_model(camera)[1].astype(np.float32))
 
 
 def run_episode_retrying(env, variation: str, seed: int, attempts: int = 3, **kwargs) -> tuple[Episode, int, int]:

@@ -10,6 +10,7 @@ Exit codes (mirroring Fast Downward's where it has one):
   34  unsupported PDDL feature (requirement or construct)
   35  missing, corrupt or incompatible model checkpoint
   36  missing, unreadable or foreign episode dataset
+  40  plan-and-execute: the goal was not reached in the simulated scene
 """
 from __future__ import annotations
 
@@ -133,12 +134,25 @@ def cmd_validate(args) -> int:
 
 def _add_plan_and_execute_parser(sub):
     from domains import DEFAULT_SCENE_PROBLEM
+    from tamp.pipeline import PERCEPTION, SKILLS
     p = sub.add_parser("plan-and-execute", help="perceive, plan, execute skills, check, re-plan",
-                       description="Plan a tabletop scene and execute it with the learned skills.")
+                       description="Build a BlocksWorld problem's initial state as a simulated tabletop "
+                       "scene, then perceive, plan with A*, execute each pick-and-place skill, check its "
+                       "effects and re-plan from the perceived state until the goal holds.")
     p.add_argument("--problem", type=Path, default=DEFAULT_SCENE_PROBLEM,
-                   help="PDDL problem of the scene (default: the bundled default scene)")
+                   help="PDDL problem of the scene, cubes named by colour (default: the bundled default scene)")
     p.add_argument("--heuristic", choices=["blind", "hmax", "hadd", "hff", "lmcut"], default="lmcut")
-    p.add_argument("--time-limit", type=_positive(float), default=60.0)
+    p.add_argument("--time-limit", type=_positive(float), default=60.0, help="per plan, seconds")
+    p.add_argument("--robot", choices=["ur5e", "panda"], default="ur5e")
+    p.add_argument("--perception", choices=PERCEPTION, default=PERCEPTION[0],
+                   help="ground-truth: facts read off the simulator (the COD detector is not built yet)")
+    p.add_argument("--skills", choices=SKILLS, default=SKILLS[0],
+                   help="scripted: the ground-truth-pose expert (the OCCP policy is not built yet)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--plan-only", action="store_true", help="print the plan and its skills, do not execute")
+    p.add_argument("--video", type=Path, default=None,
+                   help="write the execution as .mp4 or .gif with ground-truth boxes (renders every step)")
+    p.add_argument("--camera-size", type=_positive(int), default=128, metavar="PX")
     p.set_defaults(run=cmd_plan_and_execute)
 
 
@@ -147,20 +161,35 @@ def cmd_plan_and_execute(args) -> int:
     from planner import load_task
     from planner.heuristics import make_heuristic
     from planner.search import search
+    from tamp.exitcodes import EXECUTION_FAILED
+    from tamp.pipeline import plan_and_execute, scene_from_task, skill_commands
     task = load_task(BLOCKSWORLD_DOMAIN, args.problem)
+    scene_from_task(task)  # a problem that is no tabletop scene fails here, before any simulation
     result = search(task, make_heuristic(args.heuristic, task), "astar", time_limit=args.time_limit,
                     heuristic_name=args.heuristic)
     print(f"Scene {task.describe()}")
     print("\n".join(result.plan))
     print("\n".join(result.fd_lines()))
-    if result.solved:
-        skills = [" then ".join(result.plan[i:i + 2]) for i in range(0, len(result.plan), 2)]
-        print(f"{len(skills)} pick-and-place skill(s) to execute:")
-        for i, s in enumerate(skills, 1):
-            print(f"  {i}. {s}")
-        print("Execution: the simulated scene, COD perception and OCCP skills are not built yet; "
-              "stopping after planning.")
-    return EXIT_OF_STATUS[result.status]
+    if not result.solved:
+        return EXIT_OF_STATUS[result.status]
+    skills = skill_commands(result.plan, lambda: "slot")  # the slot is chosen when the skill runs
+    print(f"{len(skills)} pick-and-place skill(s):")
+    for i, (command, _) in enumerate(skills, 1):
+        print(f"  {i}. {command.text()}")
+    if args.plan_only:
+        return SUCCESS
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    print(f"Executing in simulation: robot {args.robot}, perception {args.perception}, skills {args.skills}")
+    frames = [] if args.video else None
+    run = plan_and_execute(task, lambda t: make_heuristic(args.heuristic, t), args.time_limit,
+                           robot=args.robot, seed=args.seed, frames=frames, camera_size=args.camera_size)
+    if args.video:
+        from skills.replay import write_video
+        print(f"wrote {write_video(frames[::2] if args.video.suffix == '.gif' else frames, args.video, 10 if args.video.suffix == '.gif' else 20)}")
+    done = sum(r.as_expected for r in run.skills)
+    print(f"Goal reached: {'yes' if run.goal_reached else 'no'} ({len(run.skills)} skill(s) executed, "
+          f"{done} as expected, {len(run.plans)} plan(s))" + ("" if run.goal_reached else f": {run.reason}"))
+    return SUCCESS if run.goal_reached else EXECUTION_FAILED
 
 
 def _size_range(text: str) -> list[int]:

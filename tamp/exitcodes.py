@@ -8,5 +8,6 @@ BAD_INPUT = 31
 UNSUPPORTED = 34
 BAD_CHECKPOINT = 35  # missing, corrupt or incompatible model checkpoint
 BAD_DATASET = 36  # missing, unreadable or foreign episode dataset
+EXECUTION_FAILED = 40  # plan-and-execute did not reach the goal in the scene
 
 EXIT_OF_STATUS = {"solved": SUCCESS, "unsolvable": UNSOLVABLE, "memory": OUT_OF_MEMORY, "timeout": OUT_OF_TIME}

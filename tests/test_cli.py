@@ -92,9 +92,10 @@ def test_bad_cli_values_exit_2(capsys, argv):
 
 
 def test_plan_and_execute_plans_the_default_scene(capsys):
-    code, out, _ = run(capsys, "plan-and-execute")
+    code, out, _ = run(capsys, "plan-and-execute", "--plan-only")
     assert code == 0
     assert "Plan length: 8 step(s)." in out and "4 pick-and-place skill(s)" in out
+    assert "1. pick red, place it on a free slot" in out and "4. pick yellow, place it on cube green" in out
 
 
 def test_unwritable_plan_file_is_one_line(capsys, tmp_path):
