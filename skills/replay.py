@@ -25,6 +25,14 @@ def draw_box(image: np.ndarray, box, colour, thickness: int = 1) -> None:
     image[y1:y2 + 1, max(x2 - t + 1, 0):x2 + 1] = colour
 
 
+def draw_boxes(image: np.ndarray, boxes, labels) -> np.ndarray:
+    """A copy of `image` with each box outlined in its label's colour (1 px per 128 px of height)."""
+    image = image.copy()
+    for box, label in zip(boxes, labels):
+        draw_box(image, box, LABEL_COLOURS[label], max(1, image.shape[0] // 128))
+    return image
+
+
 def replay_frames(path: Path, index: int, camera: str = "front", size: int | None = None,
                   boxes: bool = True, stride: int = 1) -> list[np.ndarray]:
     """Frames of episode `index` re-rendered from every `stride`-th state, boxes drawn in their label colours."""
@@ -40,12 +48,8 @@ def replay_frames(path: Path, index: int, camera: str = "front", size: int | Non
     frames = []
     for state in episode["states"][::stride]:
         env.restore_state(state)
-        frame = env.camera_image(camera, depth=False)["rgb"].copy()
-        if boxes:
-            thickness = max(1, frame.shape[0] // 128)
-            for box, label in zip(env.ground_truth_boxes(camera), labels):
-                draw_box(frame, box, LABEL_COLOURS[label], thickness)
-        frames.append(frame)
+        frame = env.camera_image(camera, depth=False)["rgb"]
+        frames.append(draw_boxes(frame, env.ground_truth_boxes(camera), labels) if boxes else frame)
     env.close()
     return frames
 

@@ -185,7 +185,8 @@ def cmd_plan_and_execute(args) -> int:
                            robot=args.robot, seed=args.seed, frames=frames, camera_size=args.camera_size)
     if args.video:
         from skills.replay import write_video
-        print(f"wrote {write_video(frames[::2] if args.video.suffix == '.gif' else frames, args.video, 10 if args.video.suffix == '.gif' else 20)}")
+        stride = 2 if args.video.suffix.lower() == ".gif" else 1  # GIFs: every other frame at half the rate
+        print(f"wrote {write_video(frames[::stride], args.video, 20 // stride)}")
     done = sum(r.as_expected for r in run.skills)
     print(f"Goal reached: {'yes' if run.goal_reached else 'no'} ({len(run.skills)} skill(s) executed, "
           f"{done} as expected, {len(run.plans)} plan(s))" + ("" if run.goal_reached else f": {run.reason}"))

@@ -130,16 +130,13 @@ def plan_and_execute(task, heuristic, time_limit: float, robot: str = "ur5e", ma
 def _execute(env, command: Command, frames: list | None) -> SkillOutcome:
     """One skill (the scripted expert for now); with `frames`, its images with boxes drawn."""
     from skills.episodes import execute_command, object_labels
-    from skills.replay import LABEL_COLOURS, draw_box
+    from skills.replay import draw_boxes
 
     if frames is None:
         return execute_command(env, command)
     record: dict = {}
     outcome = execute_command(env, command, record, render=True, depth=False)
     labels = object_labels(env, command)
-    for image, boxes in zip(record["obs/front_image"], record["boxes/front"]):
-        image = image.copy()
-        for box, label in zip(boxes, labels):
-            draw_box(image, box, LABEL_COLOURS[label], max(1, image.shape[0] // 128))
-        frames.append(image)
+    frames += [draw_boxes(image, boxes, labels)
+               for image, boxes in zip(record["obs/front_image"], record["boxes/front"])]
     return outcome
