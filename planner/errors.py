@@ -17,3 +17,7 @@ class PlanningInputError(Exception):
 
 class UnsupportedFeatureError(PlanningInputError):
     """Valid PDDL that uses a feature this planner does not support."""
+
+
+class CheckpointError(PlanningInputError):
+    """A missing, corrupt or incompatible checkpoint (or training state)."""

@@ -16,7 +16,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from planner.heuristics._kernels import is_goal_state, successors
+from planner.successors import is_goal_state, successors
 from planner.task import Task
 
 ALGORITHMS = ("astar", "wastar", "gbfs")

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from planner.errors import PlanningInputError
 from planner.task import Task
 
 
@@ -53,6 +54,21 @@ def validate(task: Task, plan: list[str]) -> Validation:
 
 
 def read_plan(path) -> list[str]:
-    """Actions of a plan file (one per line, ';' comments ignored)."""
-    with open(path) as f:
-        return [normalise_action(l) for l in f if l.split(";")[0].strip()]
+    """Actions of a plan file (one per line, ';' comments ignored); PlanningInputError if unreadable."""
+    try:
+        with open(path) as f:
+            return [normalise_action(line) for line in f if line.split(";")[0].strip()]
+    except (OSError, UnicodeDecodeError) as e:
+        raise PlanningInputError(f"cannot read plan file: {getattr(e, 'strerror', None) or e}", str(path))
+
+
+def write_plan(path, plan: list[str], cost: int, unit_cost: bool) -> None:
+    """Write a plan as Fast Downward does (one action a line, then '; cost = N (unit cost)'),
+    atomically; PlanningInputError if it cannot be written (an existing file is left as it was)."""
+    from planner.files import write_atomic
+
+    kind = "unit cost" if unit_cost else "general cost"
+    try:
+        write_atomic(path, "".join(a + "\n" for a in plan) + f"; cost = {cost} ({kind})\n")
+    except OSError as e:
+        raise PlanningInputError(f"cannot write plan file: {e.strerror}", str(path))

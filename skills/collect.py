@@ -7,7 +7,6 @@ the number of workers or restarts.
 from __future__ import annotations
 
 import multiprocessing as mp
-import os
 from pathlib import Path
 
 from tqdm import tqdm
@@ -38,7 +37,6 @@ def make_env_from_args(args: dict):
 
 
 def _init_worker(args: dict) -> None:
-    os.environ.setdefault("MUJOCO_GL", "egl")
     _WORKER["env"] = make_env_from_args(args)
     _WORKER["args"] = args
 

@@ -25,19 +25,19 @@ them (again via a temporary name) once all are there.
 from __future__ import annotations
 
 import json
-import os
 import shutil
 from pathlib import Path
 
 import h5py
 import numpy as np
 
+from planner.files import atomic_path, write_atomic
+from skills.errors import DatasetError  # noqa: F401  (raised here; callers catch it from either module)
+
 FORMAT = "tamp-vcil-episodes/1"
 IMAGE_COMPRESSION = {"compression": "gzip", "compression_opts": 4}
 
 
-class DatasetError(Exception):
-    """A dataset file that is missing, unreadable or not in this format."""
 
 
 def parts_dir(out: Path) -> Path:
@@ -53,9 +53,8 @@ def write_part(out: Path, index: int, episode, seed: int, sim_errors: int = 0) -
     folder = parts_dir(out)
     folder.mkdir(parents=True, exist_ok=True)
     final = folder / f"demo_{index}.hdf5"
-    tmp = folder / f".demo_{index}.hdf5.tmp"
     arrays = episode.arrays()
-    with h5py.File(tmp, "w") as f:
+    with atomic_path(final) as tmp, h5py.File(tmp, "w") as f:
         g = f.create_group(f"demo_{index}")
         n = len(arrays["actions"])
         g.attrs.update(num_samples=n, variation=episode.command.variation, seed=seed, sim_errors=sim_errors,
@@ -74,7 +73,6 @@ def write_part(out: Path, index: int, episode, seed: int, sim_errors: int = 0) -
                 opts = IMAGE_COMPRESSION if value.ndim >= 3 and key.startswith("obs/") else {}
                 g.create_dataset(key, data=value, **opts)
         g.attrs["complete"] = True
-    os.replace(tmp, final)
     return final
 
 
@@ -90,9 +88,7 @@ def claim_parts(out: Path, settings: dict) -> None:
             raise DatasetError(f"{folder}: started with other settings ({', '.join(changed)} differ); "
                                "rerun with the same options or remove the folder")
         return
-    tmp = folder / ".settings.json.tmp"
-    tmp.write_text(json.dumps(settings, indent=1))
-    os.replace(tmp, path)
+    write_atomic(path, json.dumps(settings, indent=1))
 
 
 def finished_parts(out: Path) -> set[int]:
@@ -119,10 +115,9 @@ def finished_parts(out: Path) -> set[int]:
 def assemble(out: Path, count: int, env_args: dict) -> Path:
     """Merge the `count` parts into `out` (atomically) and remove the parts folder."""
     folder = parts_dir(out)
-    tmp = out.with_name(f".{out.name}.tmp")
     masks: dict[str, list[str]] = {}
     total = 0
-    with h5py.File(tmp, "w") as f:
+    with atomic_path(out) as tmp, h5py.File(tmp, "w") as f:
         data = f.create_group("data")
         for index in range(count):
             with h5py.File(folder / f"demo_{index}.hdf5", "r") as part:
@@ -133,7 +128,6 @@ def assemble(out: Path, count: int, env_args: dict) -> Path:
         data.attrs.update(env_args=json.dumps(env_args), total=total, episodes=count, format=FORMAT)
         for variation, names in masks.items():
             f.create_dataset(f"mask/{variation.replace('/', '.')}", data=np.array(names, dtype="S"))
-    os.replace(tmp, out)
     shutil.rmtree(folder)
     return out
 

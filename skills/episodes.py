@@ -12,7 +12,7 @@ import numpy as np
 
 from skills.checks import EpisodeMonitor, SkillOutcome
 from skills.commands import Command
-from skills.scripted import ScriptedExpert
+from skills.policy.scripted import ScriptedPolicy
 from skills.sim.blocks import TabletopBlocks
 
 MAX_STEPS = 400
@@ -70,28 +70,30 @@ def object_labels(env, command: Command) -> list[str]:
 
 
 def run_episode(env, variation: str, seed: int, render: bool = True, depth: bool = True,
-                max_steps: int = MAX_STEPS) -> Episode:
-    """Run the scripted expert on a fresh scene of `variation`; record every step."""
+                max_steps: int = MAX_STEPS, policy=None) -> Episode:
+    """Run `policy` (default: the scripted expert) on a fresh scene of `variation`; record every step."""
     command = start_episode(env, variation, seed)
     episode = Episode(command, env.object_names(), object_labels(env, command),
                       intrinsics={c: env.camera_model(c)[0].tolist() for c in env.camera_names} if render else {})
-    episode.outcome = execute_command(env, command, episode.steps, render, depth, max_steps)
+    episode.outcome = execute_command(env, command, policy, episode.steps, render, depth, max_steps)
     return episode
 
 
-def execute_command(env, command: Command, record: dict | None = None, render: bool = False,
+def execute_command(env, command: Command, policy=None, record: dict | None = None, render: bool = False,
                     depth: bool = True, max_steps: int = MAX_STEPS) -> SkillOutcome:
-    """Run the scripted expert for `command` from the env's current state, then let the scene settle.
+    """Run one skill of `policy` (see `skills.policy`; default: the scripted expert) for `command`
+    from the env's current state, then let the scene settle; the outcome by the thesis' metrics.
 
     With `record`, every step's state, proprioception, (rendered) observations, boxes,
     action and phase are appended to it."""
-    expert = ScriptedExpert(env, command)
+    policy = policy or ScriptedPolicy()
+    policy.reset(env, command)
     monitor = EpisodeMonitor(env, command)
     steps = 0
-    while not expert.done and steps < max_steps:
+    while not policy.done and steps < max_steps:
         if record is not None:
             _record_step(env, record, render, depth)
-        action, phase = expert.act()
+        action, phase = policy.act(observe(env, policy.cameras))
         if record is not None:
             _append(record, "actions", action)
             _append(record, "phases", phase)
@@ -103,6 +105,14 @@ def execute_command(env, command: Command, record: dict | None = None, render: b
     for _ in range(SETTLE_STEPS):
         env.step(hold)
     return monitor.finish()
+
+
+def observe(env, cameras=()) -> dict[str, np.ndarray]:
+    """What a policy sees now: proprioception and the RGB image of each camera in `cameras`."""
+    observation = env.proprioception()
+    for camera in cameras:
+        observation[f"{camera}_image"] = env.camera_image(camera, depth=False)["rgb"]
+    return observation
 
 
 def _record_step(env, record: dict, render: bool, depth: bool) -> None:

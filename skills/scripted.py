@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from skills.commands import Command
-from skills.sim.tabletop import TABLE_TOP_Z, TabletopEnv
+from domains.blocksworld.tabletop import TABLE_TOP_Z
 
 PHASES = ("approach", "descend", "grasp", "lift", "move", "lower", "release", "retreat")
 POS_SCALE = 0.05  # metres per unit action (the controllers' output_max)
@@ -27,7 +27,7 @@ PHASE_TIMEOUT = 60
 class ScriptedExpert:
     """`act()` returns (action, phase index) for the env's current state; `done` when retreated."""
 
-    def __init__(self, env: TabletopEnv, command: Command):
+    def __init__(self, env, command: Command):
         self.env, self.command = env, command
         self.phase = 0
         self.phase_steps = 0

@@ -1,21 +1,26 @@
 """plan-and-execute: perceive the scene, plan, execute each pick-and-place, check, re-plan.
 
-Perception and skills are plug-ins chosen by name. Built so far: perception
-`ground-truth` (the BlocksWorld facts read off the simulator) and skills
-`scripted` (the ground-truth-pose expert); the COD detector and the OCCP
-policy take these places when they exist.
+The three parts are plug-ins: a perception (`perception.PERCEPTION`), a planner
+(any `Task -> SearchResult`, e.g. A* with a heuristic of `planner.heuristics`)
+and a skill policy (`skills.policy.POLICIES`). Each cycle perceives the
+BlocksWorld facts, plans once from them, and executes the plan's pick / place
+pairs as skills; after each skill the perceived facts must contain its
+expected effects, otherwise the loop re-plans from what it perceives.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Callable
 
+from domains.blocksworld.tabletop import scene_towers
 from planner.errors import PlanningInputError
-from planner.search import SearchResult, search
+from planner.search import SearchResult
+from planner.task import Task
 from skills.checks import SkillOutcome
 from skills.commands import Command
 
-PERCEPTION = ("ground-truth",)
-SKILLS = ("scripted",)
+Planner = Callable[[Task], SearchResult]
+ANY_FREE_SLOT = "slot"  # a put-down's place until the skill runs and picks a free slot
 
 
 @dataclass
@@ -38,36 +43,19 @@ class PipelineResult:
     reason: str = ""
 
 
-def scene_from_task(task) -> tuple[list[list[str]], list[str]]:
+def scene_from_task(task: Task) -> tuple[list[list[str]], list[str]]:
     """(towers bottom to top, cube names) of a BlocksWorld task's initial state; PlanningInputError if
     the state is not a tabletop scene (hand not empty, cubes not named by colour, > 6 cubes or towers)."""
-    from skills.sim.objects import COLOURS
-
-    facts = [task.facts[i] for i in task.init]
-    atoms = [f.strip("()").split() for f in facts]
-    cubes = sorted({a[1] for a in atoms if a[0] in ("on-table", "clear", "holding")}
-                   | {a[2] for a in atoms if a[0] == "on"})
-    if any(a[0] == "holding" for a in atoms) or "(handempty)" not in facts:
-        raise PlanningInputError("the scene's initial state must have the hand empty", task.name)
-    unknown = [c for c in cubes if c not in COLOURS]
-    if unknown or not 3 <= len(cubes) <= 6:
-        raise PlanningInputError(f"a tabletop scene has 3-6 cubes named by colour ({', '.join(COLOURS)}); "
-                                 f"got {', '.join(cubes)}", task.name)
-    above = {a[2]: a[1] for a in atoms if a[0] == "on"}
-    towers = []
-    for base in sorted(a[1] for a in atoms if a[0] == "on-table"):
-        tower = [base]
-        while tower[-1] in above:
-            tower.append(above[tower[-1]])
-        towers.append(tower)
-    if sum(map(len, towers)) != len(cubes) or len(towers) > 6:
-        raise PlanningInputError("the initial state is not a set of at most 6 towers", task.name)
-    return towers, cubes
+    try:
+        return scene_towers(task.facts[i] for i in task.init)
+    except ValueError as e:
+        raise PlanningInputError(f"not a tabletop scene: {e}", task.name)
 
 
-def skill_commands(plan: list[str], free_slot) -> list[tuple[Command, set[str]]]:
+def skill_commands(plan: list[str]) -> list[tuple[Command, set[str]]]:
     """Pair the plan's pick (pick-up / unstack) and place (stack / put-down) actions into commands,
-    each with the facts it should make true. `free_slot()` names a free slot for a put-down."""
+    each with the facts it should make true. A put-down's place is `ANY_FREE_SLOT`, resolved when
+    its skill runs (`resolve_slot`), so two put-downs of one plan go to two different slots."""
     steps = [op.strip("()").split() for op in plan]
     commands = []
     for pick, place in zip(steps[0::2], steps[1::2]):
@@ -75,18 +63,34 @@ def skill_commands(plan: list[str], free_slot) -> list[tuple[Command, set[str]]]
         if place[0] == "stack":
             commands.append((Command("blocks", cube, place[2]), {f"(on {cube} {place[2]})", "(handempty)"}))
         else:
-            commands.append((Command("blocks", cube, free_slot()), {f"(on-table {cube})", "(handempty)"}))
+            commands.append((Command("blocks", cube, ANY_FREE_SLOT), {f"(on-table {cube})", "(handempty)"}))
     return commands
 
 
-def plan_and_execute(task, heuristic, time_limit: float, robot: str = "ur5e", max_skills: int = 40,
-                     seed: int = 0, frames: list | None = None, camera_size: int = 128,
+def resolve_slot(env, command: Command) -> Command:
+    """`command` with `ANY_FREE_SLOT` replaced by the env's first free slot now."""
+    if command.place != ANY_FREE_SLOT:
+        return command
+    return Command(command.env, command.pick, env.free_slots()[0])
+
+
+def describe_plan(result: SearchResult) -> list[str]:
+    """The plan, Fast Downward's statistics lines and the skills it makes, as printed lines."""
+    lines = list(result.plan) + result.fd_lines()
+    if result.solved:
+        skills = skill_commands(result.plan)
+        lines.append(f"{len(skills)} pick-and-place skill(s):")
+        lines += [f"  {i}. {command.text()}" for i, (command, _) in enumerate(skills, 1)]
+    return lines
+
+
+def plan_and_execute(task: Task, planner: Planner, perception, policy, robot: str = "ur5e",
+                     max_skills: int = 40, seed: int = 0, frames: list | None = None, camera_size: int = 128,
                      log=print) -> PipelineResult:
     """Build the task's initial state as a scene, then perceive - plan - act - check until the goal holds.
 
     With `frames`, every step's front-camera image (ground-truth boxes drawn) is appended to it."""
     from skills.sim import make_env
-    from skills.sim.symbolic import symbolic_state
 
     towers, cubes = scene_from_task(task)
     env = make_env("blocks", robot=robot, cubes=cubes, seed=seed, camera_size=camera_size)
@@ -95,8 +99,8 @@ def plan_and_execute(task, heuristic, time_limit: float, robot: str = "ur5e", ma
     result = PipelineResult(goal_reached=False)
     goal = {task.facts[i] for i in task.goal}
     try:
+        perceived = perception(env)
         while len(result.skills) < max_skills:
-            perceived = symbolic_state(env)
             if goal <= perceived:
                 result.goal_reached = True
                 return result
@@ -105,17 +109,18 @@ def plan_and_execute(task, heuristic, time_limit: float, robot: str = "ur5e", ma
             except KeyError as e:
                 result.reason = f"perceived state outside the grounded task: {e}"
                 return result
-            plan = search(start, heuristic(task), "astar", time_limit=time_limit)
+            plan = planner(start)
             result.plans.append(plan)
             log(f"plan {len(result.plans)} from the perceived state: {plan.status}, "
                 f"{len(plan.plan)} action(s), {plan.expanded} expanded")
             if not plan.solved:
                 result.reason = f"no plan from the perceived state ({plan.status})"
                 return result
-            for command, expected in skill_commands(plan.plan, lambda: env.free_slots()[0]):
-                outcome = _execute(env, command, frames)
-                after = symbolic_state(env)
-                record = SkillRecord(command, outcome, expected, after)
+            for command, expected in skill_commands(plan.plan):
+                command = resolve_slot(env, command)
+                outcome = _execute(env, command, policy, frames)
+                perceived = perception(env)
+                record = SkillRecord(command, outcome, expected, perceived)
                 result.skills.append(record)
                 log(f"skill {len(result.skills)}: {command.text()}: "
                     f"{'done' if record.as_expected else 'NOT as expected'} ({outcome.steps} steps)")
@@ -127,15 +132,16 @@ def plan_and_execute(task, heuristic, time_limit: float, robot: str = "ur5e", ma
         env.close()
 
 
-def _execute(env, command: Command, frames: list | None) -> SkillOutcome:
-    """One skill (the scripted expert for now); with `frames`, its images with boxes drawn."""
+def _execute(env, command: Command, policy, frames: list | None) -> SkillOutcome:
+    """One skill of `policy`; with `frames`, its images with ground-truth boxes drawn."""
     from skills.episodes import execute_command, object_labels
-    from skills.replay import draw_boxes
 
     if frames is None:
-        return execute_command(env, command)
+        return execute_command(env, command, policy)
+    from skills.replay import draw_boxes
+
     record: dict = {}
-    outcome = execute_command(env, command, record, render=True, depth=False)
+    outcome = execute_command(env, command, policy, record, render=True, depth=False)
     labels = object_labels(env, command)
     frames += [draw_boxes(image, boxes, labels)
                for image, boxes in zip(record["obs/front_image"], record["boxes/front"])]

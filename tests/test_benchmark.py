@@ -7,12 +7,12 @@ import pytest
 
 from benchmarks.report import cell_values, load_reference, markdown_table, table, write_report
 from benchmarks.runner import Configuration, parse_configurations, run_benchmark
-from conftest import REFERENCE, reference_or_skip
+from conftest import reference
 
 
 @pytest.fixture
 def tiny_problems(tmp_path):
-    ref = reference_or_skip() / "problems"
+    ref = reference() / "problems"
     d = tmp_path / "problems"
     d.mkdir()
     for name in ("domain", "bw-03-00", "bw-04-01", "bw-05-00"):
@@ -35,6 +35,7 @@ def test_configurations_parse_names_models_and_steps():
         parse_configurations("hmax,hmax")
 
 
+@pytest.mark.slow
 def test_runs_append_and_resume_skips_finished_pairs(tiny_problems, tmp_path, optimal):
     out = tmp_path / "results"
     configs = parse_configurations("hmax,lmcut")
@@ -56,7 +57,7 @@ def test_runs_append_and_resume_skips_finished_pairs(tiny_problems, tmp_path, op
 
 
 def test_a_timeout_is_recorded_with_partial_statistics(tmp_path):
-    ref = reference_or_skip() / "problems"
+    ref = reference() / "problems"
     d = tmp_path / "p"
     d.mkdir()
     shutil.copy(ref / "domain.pddl", d)
@@ -65,6 +66,7 @@ def test_a_timeout_is_recorded_with_partial_statistics(tmp_path):
     assert r["status"] == "timeout" and not r["solved"] and r["expanded"] > 0
 
 
+@pytest.mark.slow
 def test_ray_executor_gives_the_same_lines_as_local(tiny_problems, tmp_path):
     pytest.importorskip("ray")
     configs = parse_configurations("hadd,lmcut")
@@ -120,8 +122,8 @@ def test_report_has_the_thesis_tables_and_reference_comparison(tmp_path):
 
 
 def test_reference_logs_folder_reads_like_the_summary(summary):
-    logs = load_reference(REFERENCE / "scorpion" / "logs")
-    csv_ref = load_reference(REFERENCE / "scorpion" / "summary.csv")
+    logs = load_reference(reference() / "scorpion" / "logs")
+    csv_ref = load_reference(reference() / "scorpion" / "summary.csv")
     for key in [("bw-05-00", "astar-lmcut"), ("bw-13-07", "astar-lmcut"), ("bw-14-00", "astar-hmax")]:
         assert logs[key]["solved"] == csv_ref[key]["solved"]
         if logs[key]["solved"]:

@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from conftest import REFERENCE, domain_files, reference_or_skip
+from conftest import REFERENCE, domain_files, reference
 from tamp.cli import main
 from tamp import exitcodes
 
@@ -15,7 +15,7 @@ def run(capsys, *argv):
 
 
 def bw(problem):
-    ref = reference_or_skip()
+    ref = reference()
     return ref / "problems" / "domain.pddl", ref / "problems" / f"{problem}.pddl"
 
 
@@ -101,3 +101,73 @@ def test_plan_and_execute_plans_the_default_scene(capsys):
 def test_unwritable_plan_file_is_one_line(capsys, tmp_path):
     code, _, err = run(capsys, "plan", *bw("bw-03-01"), "--plan-file", tmp_path / "missing" / "plan.txt")
     assert code == exitcodes.BAD_INPUT and "cannot write plan file" in err and err.count("\n") == 1
+
+
+def test_a_failed_plan_file_write_leaves_no_temporary_file(capsys, tmp_path):
+    target = tmp_path / "plan.txt"
+    target.mkdir()  # a folder where the file should go: the rename fails
+    code, _, err = run(capsys, "plan", *bw("bw-03-01"), "--plan-file", target)
+    assert code == exitcodes.BAD_INPUT and err.count("\n") == 1
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["plan.txt"]
+
+
+@pytest.mark.parametrize("command", [["plan", "{domain}", "{problem}"], ["plan-and-execute", "--plan-only"]])
+def test_planning_imports_no_simulator_and_prints_no_warnings(command):
+    """In a fresh interpreter: after `tamp plan` and `--plan-only`, robosuite (and torch) are not loaded."""
+    import subprocess
+    import sys
+
+    from domains import BLOCKSWORLD_DOMAIN, DEFAULT_SCENE_PROBLEM
+    argv = [a.format(domain=BLOCKSWORLD_DOMAIN, problem=DEFAULT_SCENE_PROBLEM) for a in command]
+    code = ("import sys; from tamp.cli import main; rc = main(%r); "
+            "print('LOADED', sorted(m for m in ('robosuite', 'mujoco', 'torch') if m in sys.modules)); "
+            "sys.exit(rc)" % argv)
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert "LOADED []" in done.stdout
+    assert done.stderr == ""
+
+
+def _all_parsers(parser, path=("tamp",)):
+    import argparse
+    yield path, parser
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield from _all_parsers(sub, path + (name,))
+
+
+def test_every_option_has_help_and_shows_its_default():
+    from tamp.cli import build_parser
+    from tamp.arguments import HelpFormatter
+    seen = set()
+    for path, parser in _all_parsers(build_parser()):
+        seen.add(" ".join(path))
+        if len(path) == 1:
+            continue
+        assert parser.formatter_class is HelpFormatter, path
+        for action in parser._actions:
+            if action.option_strings and action.dest != "help":
+                assert action.help, f"{' '.join(path)} {action.option_strings[0]} has no help"
+        text = parser.format_help()
+        assert "(default:" in text or not any(a.option_strings and a.default not in (None, False)
+                                              for a in parser._actions if a.dest != "help"), path
+    assert {"tamp benchmark report", "tamp collect info", "tamp collect replay"} <= seen
+
+
+def test_time_limit_and_weight_must_be_finite(capsys):
+    for argv in (["plan", "d", "p", "--time-limit", "nan"], ["plan", "d", "p", "--weight", "inf"]):
+        with pytest.raises(SystemExit) as e:
+            main(argv)
+        assert e.value.code == exitcodes.USAGE
+    assert "finite number > 0" in capsys.readouterr().err
+
+
+def test_benchmark_report_is_a_nested_subcommand(capsys, tmp_path):
+    code, _, err = run(capsys, "benchmark", "report", tmp_path)
+    assert code == exitcodes.BAD_INPUT and "no runs.jsonl" in err and err.count("\n") == 1
+
+
+def test_collect_info_is_a_nested_subcommand(capsys, tmp_path):
+    code, _, err = run(capsys, "collect", "info", tmp_path / "missing.hdf5")
+    assert code == exitcodes.BAD_DATASET and err.count("\n") == 1

@@ -94,8 +94,8 @@ def test_resuming_with_other_settings_is_refused(tmp_path):
     (["collect", "info", "missing.hdf5"], 36, "no such dataset"),
     (["collect", "info", "{junk}"], 36, "not a readable HDF5 file"),
     (["collect", "--env", "pick-place", "--variations", "17", "--out", "x.hdf5"], 31, "unknown variation"),
-    (["collect", "--cubes", "red,pink,blue", "--out", "x.hdf5"], 31, "cubes must be"),
-    (["collect", "--episodes", "0", "--out", "x.hdf5"], 2, "must be > 0"),
+    (["collect", "--cubes", "red,pink,blue", "--out", "x.hdf5"], 31, "distinct cubes named by colour"),
+    (["collect", "--episodes", "0", "--out", "x.hdf5"], 2, "finite number > 0"),
 ])
 def test_collect_bad_input_is_one_line_and_a_distinct_exit_code(tmp_path, argv, code, message):
     junk = tmp_path / "junk.hdf5"

@@ -2,54 +2,67 @@
 import numpy as np
 import pytest
 
-from conftest import domain_files, ref_task, reference_problems
+from conftest import domain_files, full_reference, full_reference_problems, ref_task, subset_problems
 from planner import load_task
 from planner.heuristics import make_heuristic
-from planner.heuristics._kernels import successors
+from planner.sampling import random_walk_states
 
-ALL = reference_problems()
+INITIAL = [("hmax", "astar-hmax"), ("hadd", "astar-hadd"), ("hff", "gbfs-ff")]
 
 
 def initial_h(task, name):
     return make_heuristic(name, task)(task.initial_state())[0]
 
 
-@pytest.mark.parametrize("name,config", [("hmax", "astar-hmax"), ("hadd", "astar-hadd"), ("hff", "gbfs-ff")])
-def test_initial_values_equal_fast_downward_on_every_reference_problem(summary, name, config):
-    assert len(ALL) == 130
+def wrong_initial_values(summary, problems, name, config):
+    assert problems, "reference problems missing"
     wrong = []
-    for problem in ALL:
+    for problem in problems:
         ref = int(summary[(problem, config)]["initial_h"])
         got = initial_h(ref_task(problem), name)
         if got != ref:
             wrong.append((problem, got, ref))
-    assert wrong == []
+    return wrong
 
 
-def test_lmcut_is_between_hmax_and_optimal(summary, optimal):
+@pytest.mark.parametrize("name,config", INITIAL)
+def test_initial_values_equal_fast_downward(summary, name, config):
+    assert wrong_initial_values(summary, subset_problems(), name, config) == []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name,config", INITIAL)
+def test_initial_values_equal_fast_downward_on_every_reference_problem(summary, name, config):
+    full_reference()
+    problems = full_reference_problems()
+    assert len(problems) == 130
+    assert wrong_initial_values(summary, problems, name, config) == []
+
+
+def check_lmcut_between_hmax_and_optimal(summary, optimal, problems):
+    assert problems, "reference problems missing"
     equal = 0
-    for problem in ALL:
+    for problem in problems:
         task = ref_task(problem)
         lm, hm = initial_h(task, "lmcut"), initial_h(task, "hmax")
         assert hm <= lm <= optimal.get(problem, np.inf), problem
         equal += lm == int(summary[(problem, "astar-lmcut")]["initial_h"])
-    assert equal >= 0.9 * len(ALL)  # supporter tie-breaking differs from FD in a few; 122/130 when written
+    return equal
 
 
-def random_walk_states(task, n, seed=0, length=30):
-    """States reached by random walks from the initial state."""
-    rng = np.random.default_rng(seed)
-    pre, add, dele = task.masks()
-    ops = np.empty(task.n_ops, np.int64)
-    succ = np.empty((task.n_ops, task.n_words), np.uint64)
-    out = []
-    for _ in range(n):
-        state = task.initial_state()
-        for _ in range(rng.integers(0, length)):
-            k = successors(state, pre, add, dele, ops, succ)
-            state = succ[rng.integers(k)].copy()
-        out.append(state)
-    return np.stack(out)
+def test_lmcut_is_between_hmax_and_optimal(summary, optimal):
+    problems = subset_problems()
+    # supporter tie-breaking differs from FD's on a few problems, none of them vendored
+    assert check_lmcut_between_hmax_and_optimal(summary, optimal, problems) == len(problems)
+
+
+@pytest.mark.slow
+def test_lmcut_is_between_hmax_and_optimal_on_every_reference_problem(summary, optimal):
+    full_reference()
+    problems = full_reference_problems()
+    assert len(problems) == 130
+    equal = check_lmcut_between_hmax_and_optimal(summary, optimal, problems)
+    assert equal >= 0.9 * len(problems)  # supporter tie-breaking differs from FD in a few; 122/130 when written
 
 
 @pytest.mark.parametrize("name", ["blind", "hmax", "hadd", "hff", "lmcut"])

@@ -8,13 +8,14 @@ import pytest
 
 torch = pytest.importorskip("torch")
 
-from conftest import REPO, domain_files, ref_task
+from conftest import REPO, domain_files, ref_problem, ref_task
 from planner.hgn.batching import TaskBatcher, collate
 from planner.hgn.checkpoint import CheckpointError, load_model, save_model
 from planner.hgn.data import plan_samples
 from planner.hgn.hypergraph import ArityError, build_hypergraph
 from planner.hgn.model import HGNConfig, STRIPSHGN, hgn_loss
 from planner.heuristics import make_heuristic
+from planner.sampling import random_walk_states
 from planner.search import search
 from planner.task import Task
 from planner.validate import validate
@@ -45,7 +46,6 @@ def test_hypergraph_of_a_small_task():
 
 
 def random_states(task, n, seed=0):
-    from test_heuristics import random_walk_states
     return random_walk_states(task, n, seed=seed)
 
 
@@ -80,13 +80,13 @@ def test_mixed_tasks_batch_equals_separate_batches():
     assert torch.allclose(together, apart, atol=1e-5)
 
 
+@pytest.mark.slow
 def test_loss_falls_on_a_tiny_dataset(optimal):
     from planner.oracle import run_fast_downward
-    from conftest import REFERENCE
     items, labels = [], []
     for name in ("bw-04-01", "bw-05-02", "bw-06-03"):
         task = ref_task(name)
-        plan = run_fast_downward(REFERENCE / "problems" / "domain.pddl", REFERENCE / "problems" / f"{name}.pddl").plan
+        plan = run_fast_downward(*ref_problem(name)).plan
         assert len(plan) == optimal[name]
         hg = build_hypergraph(task, 3, 3)
         for s in plan_samples(task, plan, name):

@@ -1,10 +1,12 @@
-"""The Fast Downward log parser (reference logs) and the bundled Fast Downward oracle."""
-from conftest import reference_or_skip
+"""The Fast Downward log parser (reference logs), the bundled Fast Downward oracle, the vendored subset."""
+import csv
+
+from conftest import VENDORED_REFERENCE, full_reference, ref_problem, reference
 from planner.oracle import parse_fd_log, run_fast_downward
 
 
-def log(name):
-    return (reference_or_skip() / "scorpion" / "logs" / f"{name}.log").read_text()
+def log(name, root=None):
+    return ((root or reference()) / "scorpion" / "logs" / f"{name}.log").read_text()
 
 
 def test_parses_a_solved_log():
@@ -20,17 +22,48 @@ def test_parses_a_timed_out_log_with_partial_counts():
     assert (run.expanded, run.evaluated, run.initial_h) == (628050, 1857930, 23)
 
 
-def test_summary_agrees_with_the_logs(summary):
-    for (problem, config), row in list(summary.items())[::17]:
-        run = parse_fd_log(log(f"{problem}.{config}"))
+def check_summary_agrees_with_logs(rows, root):
+    for (problem, config), row in rows:
+        run = parse_fd_log(log(f"{problem}.{config}", root))
         assert run.solved == (row["solved"] == "1"), (problem, config)
         if run.solved:
             assert run.plan_length == int(row["plan_length"]) and run.expanded == int(row["expanded"])
 
 
+def test_summary_agrees_with_the_vendored_logs():
+    rows = list(csv.DictReader(open(VENDORED_REFERENCE / "scorpion" / "summary.csv")))
+    keyed = {(r["problem"], r["config"]): r for r in rows}
+    logs = sorted(p.stem.partition(".") for p in (VENDORED_REFERENCE / "scorpion" / "logs").glob("*.log"))
+    assert len(logs) == 5
+    check_summary_agrees_with_logs([((p, c), keyed[(p, c)]) for p, _, c in logs], VENDORED_REFERENCE)
+
+
+def test_summary_agrees_with_the_logs(summary):
+    ref = full_reference()
+    check_summary_agrees_with_logs(list(summary.items())[::17], ref)
+
+
+def test_vendored_subset_is_a_copy_of_the_full_reference():
+    """tests/data/make_subset.py copies problems and logs unchanged, and the csv rows of the vendored
+    problems (the summary with fewer columns): check the vendored data still says what the full set says."""
+    full = full_reference()
+    files = sorted(p.relative_to(VENDORED_REFERENCE) for p in VENDORED_REFERENCE.rglob("*")
+                   if p.is_file() and p.suffix != ".csv")
+    assert len(files) >= 20
+    for rel in files:
+        assert (VENDORED_REFERENCE / rel).read_bytes() == (full / rel).read_bytes(), rel
+    problems = {p.stem for p in (VENDORED_REFERENCE / "problems").glob("bw-*.pddl")}
+    for table, key in (("optimal.csv", ("problem",)), ("scorpion/summary.csv", ("problem", "config"))):
+        ours = list(csv.DictReader(open(VENDORED_REFERENCE / table)))
+        theirs = {tuple(r[k] for k in key): r for r in csv.DictReader(open(full / table))}
+        assert {tuple(r[k] for k in key) for r in ours} == {k for k in theirs if k[0] in problems}, table
+        for r in ours:
+            assert all(theirs[tuple(r[k] for k in key)][c] == v for c, v in r.items()), (table, r)
+
+
 def test_bundled_fast_downward_is_optimal(optimal):
-    ref = reference_or_skip() / "problems"
-    run = run_fast_downward(ref / "domain.pddl", ref / "bw-07-03.pddl", "astar-lmcut", time_limit=60)
+    dom, prob = ref_problem("bw-07-03")
+    run = run_fast_downward(dom, prob, "astar-lmcut", time_limit=60)
     assert run.status == "solved" and run.plan_length == optimal["bw-07-03"]
-    lama = run_fast_downward(ref / "domain.pddl", ref / "bw-07-03.pddl", "lama-first", time_limit=60)
+    lama = run_fast_downward(dom, prob, "lama-first", time_limit=60)
     assert lama.solved and lama.plan_length >= optimal["bw-07-03"]

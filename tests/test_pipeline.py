@@ -1,20 +1,34 @@
-"""plan-and-execute: scene from a PDDL problem, skills from a plan, execution with checks and re-planning."""
+"""plan-and-execute: scene from a PDDL problem, skills from a plan, execution with checks and re-planning,
+perception and policy plug-ins chosen by name."""
 import pytest
 
 from domains import BLOCKSWORLD_DOMAIN, DEFAULT_SCENE_PROBLEM
+from domains.blocksworld.state import problem_pddl
+from perception import PERCEPTION, make_perception
 from planner import load_task
 from planner.errors import PlanningInputError
 from planner.heuristics import make_heuristic
+from planner.search import search
 from skills.commands import Command
+from skills.policy import POLICIES, make_policy
 from tamp import pipeline
 from tamp.cli import main
-from tamp.exitcodes import BAD_INPUT
+from tamp.exitcodes import BAD_INPUT, SUCCESS
 
-from conftest import REFERENCE, reference_or_skip
+QUIET = dict(log=lambda s: None)
 
 
 def default_task():
     return load_task(BLOCKSWORLD_DOMAIN, DEFAULT_SCENE_PROBLEM)
+
+
+def astar_lmcut(task):
+    return search(task, make_heuristic("lmcut", task), "astar", time_limit=60)
+
+
+def run_default(task=None, perception="ground-truth", policy="scripted"):
+    return pipeline.plan_and_execute(task or default_task(), astar_lmcut, make_perception(perception),
+                                     make_policy(policy), **QUIET)
 
 
 def test_scene_from_the_default_problem():
@@ -23,11 +37,11 @@ def test_scene_from_the_default_problem():
     assert cubes == ["blue", "green", "red", "yellow"]
 
 
-def test_a_problem_without_colour_cubes_is_no_scene(capsys):
-    reference_or_skip()
-    problem = REFERENCE / "problems" / "bw-05-00.pddl"
-    with pytest.raises(PlanningInputError, match="3-6 cubes named by colour"):
-        pipeline.scene_from_task(load_task(REFERENCE / "problems" / "domain.pddl", problem))
+def test_a_problem_without_colour_cubes_is_no_scene(capsys, tmp_path):
+    problem = tmp_path / "b.pddl"
+    problem.write_text(problem_pddl("b", [["b1", "b2"], ["b3"]], [["b3", "b2", "b1"]]))
+    with pytest.raises(PlanningInputError, match="named by colour"):
+        pipeline.scene_from_task(load_task(BLOCKSWORLD_DOMAIN, problem))
     assert main(["plan-and-execute", "--problem", str(problem)]) == BAD_INPUT
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "named by colour" in err
@@ -35,18 +49,29 @@ def test_a_problem_without_colour_cubes_is_no_scene(capsys):
 
 def test_plan_pairs_become_commands_with_expected_effects():
     plan = ["(unstack red blue)", "(put-down red)", "(pick-up blue)", "(stack blue red)"]
-    commands = pipeline.skill_commands(plan, lambda: "slot4")
-    assert commands == [
-        (Command("blocks", "red", "slot4"), {"(on-table red)", "(handempty)"}),
+    assert pipeline.skill_commands(plan) == [
+        (Command("blocks", "red", pipeline.ANY_FREE_SLOT), {"(on-table red)", "(handempty)"}),
         (Command("blocks", "blue", "red"), {"(on blue red)", "(handempty)"}),
     ]
 
 
 def test_the_default_scene_is_built_and_its_goal_reached():
-    result = pipeline.plan_and_execute(default_task(), lambda t: make_heuristic("lmcut", t), 60, log=lambda s: None)
+    result = run_default()
     assert result.goal_reached
     assert len(result.plans) == 1 and len(result.skills) == 4
     assert all(r.as_expected and r.outcome.success for r in result.skills)
+
+
+def test_two_put_downs_of_one_plan_go_to_two_slots(tmp_path):
+    """Six cubes in two towers, goal all on the table: each put-down's slot is chosen when its
+    skill runs, so no two skills aim at the same slot and no re-plan is needed."""
+    problem = tmp_path / "six.pddl"
+    problem.write_text(problem_pddl("six", [["red", "green", "blue"], ["yellow", "cyan", "magenta"]],
+                                    [["red"], ["green"], ["blue"], ["yellow"], ["cyan"], ["magenta"]]))
+    result = run_default(load_task(BLOCKSWORLD_DOMAIN, problem))
+    slots = [r.command.place for r in result.skills]
+    assert result.goal_reached and len(result.plans) == 1
+    assert len(slots) == 4 and len(set(slots)) == 4 and all(s.startswith("slot") for s in slots)
 
 
 def test_a_skill_that_goes_wrong_is_noticed_and_the_rest_re_planned(monkeypatch):
@@ -55,14 +80,73 @@ def test_a_skill_that_goes_wrong_is_noticed_and_the_rest_re_planned(monkeypatch)
     real = pipeline._execute
     calls = []
 
-    def first_one_wrong(env, command, frames):
+    def first_one_wrong(env, command, policy, frames):
         calls.append(command)
         if len(calls) == 1:
             command = Command("blocks", command.pick, "green")
-        return real(env, command, frames)
+        return real(env, command, policy, frames)
 
     monkeypatch.setattr(pipeline, "_execute", first_one_wrong)
-    result = pipeline.plan_and_execute(default_task(), lambda t: make_heuristic("lmcut", t), 60, log=lambda s: None)
+    result = run_default()
     assert not result.skills[0].as_expected and "(on red green)" in result.skills[0].perceived
     assert result.goal_reached and len(result.plans) == 2
     assert all(r.as_expected for r in result.skills[1:])
+
+
+class CountingPerception:
+    """A new perception: ground truth, counting its calls."""
+
+    def __init__(self):
+        from perception.ground_truth import ground_truth_facts
+        self.facts, self.calls = ground_truth_facts, 0
+
+    def __call__(self, env):
+        self.calls += 1
+        return self.facts(env)
+
+
+class LoggingPolicy:
+    """A new policy: the scripted expert behind the policy interface, logging what it is asked.
+    It asks for the front camera for its first 5 steps only (rendering is slow)."""
+
+    def __init__(self):
+        self.inner, self.commands, self.images, self.cameras = make_policy("scripted"), [], 0, ("front",)
+
+    def reset(self, env, command):
+        self.commands.append(command)
+        self.inner.reset(env, command)
+
+    def act(self, observation):
+        if "front_image" in observation:
+            self.images += observation["front_image"].shape == (48, 48, 3)
+            self.cameras = () if self.images == 5 else self.cameras
+        return self.inner.act(observation)
+
+    @property
+    def done(self):
+        return self.inner.done
+
+
+def test_a_new_perception_and_policy_are_one_registry_line_each(monkeypatch, capsys):
+    made = {}
+    monkeypatch.setitem(PERCEPTION, "counting", lambda: made.setdefault("perception", CountingPerception()))
+    monkeypatch.setitem(POLICIES, "logging", lambda: made.setdefault("policy", LoggingPolicy()))
+    assert main(["plan-and-execute", "--perception", "counting", "--skills", "logging",
+                 "--camera-size", "48"]) == SUCCESS
+    out = capsys.readouterr().out
+    assert "perception counting, skills logging" in out and "Goal reached: yes" in out
+    assert [c.pick for c in made["policy"].commands] == ["red", "blue", "green", "yellow"]
+    assert made["policy"].images == 5  # the observation carried the 48 px image while it was asked for
+    assert made["perception"].calls == 1 + 4  # before the plan, and after each skill
+
+
+def test_unknown_plug_in_names_are_usage_errors(capsys):
+    for option in ("--perception", "--skills", "--heuristic", "--robot"):
+        with pytest.raises(SystemExit) as e:
+            main(["plan-and-execute", option, "nonsense"])
+        assert e.value.code == 2
+    assert "invalid choice: 'nonsense'" in capsys.readouterr().err
+    with pytest.raises(KeyError, match="unknown perception"):
+        make_perception("nonsense")
+    with pytest.raises(KeyError, match="unknown policy"):
+        make_policy("nonsense")

@@ -11,7 +11,8 @@ from skills.episodes import run_episode
 from skills.scripted import ScriptedExpert
 from skills.sim import camera as cam
 from skills.sim import make_env
-from skills.sim.symbolic import symbolic_state, towers_facts
+from domains.blocksworld.state import state_facts
+from perception.ground_truth import ground_truth_facts
 
 FIVE = ["red", "green", "blue", "yellow", "cyan"]
 
@@ -39,7 +40,7 @@ def test_scene_from_a_blocksworld_state_reads_back_as_that_state(blocks5):
         blocks5.set_scene(towers, [f"slot{i}" for i in rng.sample(range(6), len(towers))])
         blocks5.reset()
         _settle(blocks5)
-        assert symbolic_state(blocks5) == towers_facts(towers), towers
+        assert ground_truth_facts(blocks5) == set(state_facts(towers)), towers
     assert len(seen_towers) > 1  # not only one shape of state
 
 
@@ -128,6 +129,8 @@ def test_checks_flag_the_wrong_object():
 
 def test_envs_are_registered_with_robosuite_and_render_the_wrist_camera():
     import robosuite
+
+    import skills.sim.pick_place  # noqa: F401  (defining the env registers it)
 
     env = robosuite.make("PickPlaceBins", robot="ur5e", eye_in_hand=True, camera_size=48)
     env.reset()

@@ -50,7 +50,9 @@ def test_training_resumes_deterministically(trained):
     a = load_file(str(trained / "resumed" / "model.safetensors"))
     b = load_file(str(trained / "straight" / "model.safetensors"))
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
-    state = json.loads((trained / "resumed" / ".train-state" / "state.json").read_text())
+    from safetensors import safe_open
+    with safe_open(str(trained / "resumed" / ".train-state" / "state.safetensors"), framework="pt") as f:
+        state = json.loads(f.metadata()["training"])  # counters travel in the state file's metadata
     assert state["info"]["epoch"] == 4 and len(state["info"]["history"]) == 4
 
 
@@ -75,3 +77,23 @@ def test_init_from_starts_at_the_given_weights_and_rejects_other_shapes(trained,
     start = load_file(str(trained / "straight" / "model.safetensors"))
     tuned = load_file(str(tmp_path / "tuned" / "model.safetensors"))
     assert all(torch.allclose(start[k], tuned[k], atol=1e-6) for k in start)  # lr ~ 0: still the start
+
+
+def test_a_corrupt_training_state_is_one_line_naming_no_resume(trained, tmp_path, capsys):
+    """A torn state file (a kill mid-write elsewhere, a bad disk) is reported, not a traceback;
+    --no-resume starts afresh over it."""
+    import shutil
+
+    from tamp.exitcodes import BAD_CHECKPOINT
+    run = tmp_path / "run"
+    shutil.copytree(trained / "resumed", run)
+    state = run / ".train-state" / "state.safetensors"
+    state.write_bytes(state.read_bytes()[:100])
+    common = ["train-gnn", "--train-blocks", "3-4", "--per-size", "3", "--hidden", "8", "--steps", "2",
+              "--batch-size", "8", "--jobs", "1", "--data", str(trained / "data"), "--seed", "3", "--epochs", "5",
+              "--out", str(run)]
+    capsys.readouterr()
+    assert main(common) == BAD_CHECKPOINT
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--no-resume" in err and "state.safetensors" in err
+    assert main(common + ["--no-resume", "--epochs", "1"]) == 0

@@ -19,21 +19,6 @@ from pathlib import Path
 import numpy as np
 
 REPO = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(REPO / "tests"))
-
-
-def walk_states(task, n, seed):
-    from planner.heuristics._kernels import successors
-    rng = np.random.default_rng(seed)
-    pre, add, dele = task.masks()
-    ops, succ = np.empty(task.n_ops, np.int64), np.empty((task.n_ops, task.n_words), np.uint64)
-    out = []
-    for _ in range(n):
-        s = task.initial_state()
-        for _ in range(rng.integers(0, 40)):
-            s = succ[rng.integers(successors(s, pre, add, dele, ops, succ))].copy()
-        out.append(s)
-    return np.stack(out)
 
 
 def rate(h, states, batch, min_time=2.0):
@@ -50,6 +35,7 @@ def rate(h, states, batch, min_time=2.0):
 def main():
     from planner import load_task
     from planner.heuristics import make_heuristic
+    from planner.sampling import random_walk_states
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--model", type=Path, default=REPO / "checkpoints" / "hgn-blocksworld-opt")
     ap.add_argument("--problems", type=Path, default=REPO.parent / "shared" / "reference" / "blocksworld" / "problems")
@@ -66,7 +52,7 @@ def main():
         for p in problems:
             task = load_task(args.problems / "domain.pddl", p)
             h = make_heuristic("hgn", task, model=args.model, steps=steps)
-            states = walk_states(task, 256, seed=0)
+            states = random_walk_states(task, 256, seed=0, max_length=40)
             for b in batches:
                 rates[b].append(rate(h, states, b))
         rows.append((steps, {b: float(np.mean(r)) for b, r in rates.items()}))

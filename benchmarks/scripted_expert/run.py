@@ -19,11 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-os.environ.setdefault("MUJOCO_GL", "egl")
-
-from skills import dataset  # noqa: E402
-from skills.collect import collect, env_args  # noqa: E402
-from skills.commands import variations  # noqa: E402
+from skills import dataset
+from skills.collect import collect, env_args
+from skills.commands import variations
 
 REPO = Path(__file__).resolve().parents[2]
 METRICS = ("reached", "picked", "success", "reached_wrong", "picked_wrong", "success_wrong_object",

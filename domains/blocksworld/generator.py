@@ -9,13 +9,12 @@ every state the same probability. Goals name every block's position
 from __future__ import annotations
 
 import math
-import os
 import random
 from pathlib import Path
 
 from domains import BLOCKSWORLD_DOMAIN
-
-Towers = list[list[str]]  # each tower bottom to top
+from domains.blocksworld.state import Towers, problem_pddl
+from planner.files import write_atomic
 
 
 def lah(n: int, k: int) -> int:
@@ -32,27 +31,6 @@ def random_state(blocks: list[str], rng: random.Random) -> Towers:
     return [order[a:b] for a, b in zip([0] + cuts, cuts + [n])]
 
 
-def state_facts(towers: Towers) -> list[str]:
-    """on / on-table facts of a state, bottom to top."""
-    facts = []
-    for tower in towers:
-        facts.append(f"(on-table {tower[0]})")
-        facts += [f"(on {top} {below})" for below, top in zip(tower, tower[1:])]
-    return facts
-
-
-def problem_pddl(name: str, init: Towers, goal: Towers) -> str:
-    blocks = sorted((b for t in init for b in t), key=lambda b: (len(b), b))
-    init_facts = ["(handempty)"]
-    for tower in init:
-        init_facts += [f"(on-table {tower[0]})"] + [f"(on {t} {b})" for b, t in zip(tower, tower[1:])]
-        init_facts.append(f"(clear {tower[-1]})")
-    return (f"(define (problem {name})\n  (:domain blocksworld)\n"
-            f"  (:objects {' '.join(blocks)} - block)\n"
-            f"  (:init {init_facts[0]}\n" + "".join(f"    {f}\n" for f in init_facts[1:]) + "  )\n"
-            "  (:goal (and\n" + "".join(f"    {f}\n" for f in state_facts(goal)) + "  )))\n")
-
-
 def generate(out_dir: str | Path, sizes, per_size: int, seed: int) -> list[Path]:
     """Write bw-NN-KK.pddl for each size and index (and domain.pddl) into out_dir.
 
@@ -61,7 +39,7 @@ def generate(out_dir: str | Path, sizes, per_size: int, seed: int) -> list[Path]
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    _write_atomic(out / "domain.pddl", BLOCKSWORLD_DOMAIN.read_text())
+    write_atomic(out / "domain.pddl", BLOCKSWORLD_DOMAIN.read_text(), keep_identical=True)
     written = []
     for n in sizes:
         blocks = [f"b{i}" for i in range(1, n + 1)]
@@ -72,16 +50,6 @@ def generate(out_dir: str | Path, sizes, per_size: int, seed: int) -> list[Path]
             while sorted(map(tuple, goal)) == sorted(map(tuple, init)):
                 goal = random_state(blocks, rng)
             path = out / f"bw-{n:02d}-{k:02d}.pddl"
-            _write_atomic(path, problem_pddl(path.stem, init, goal))
+            write_atomic(path, problem_pddl(path.stem, init, goal), keep_identical=True)
             written.append(path)
     return written
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    """Write via a private temporary file and rename; leave an identical file untouched
-    (so concurrent readers, e.g. two training runs sharing a data folder, never see a partial file)."""
-    if path.exists() and path.read_text() == text:
-        return
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)

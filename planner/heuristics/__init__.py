@@ -18,6 +18,7 @@ from planner.task import Task
 
 Evaluator = Callable[[np.ndarray], np.ndarray]
 
+
 def _hgn(task: Task, **options) -> Evaluator:
     from planner.heuristics.hgn import HGNHeuristic  # imports torch only when asked for
     return HGNHeuristic(task, **options)
@@ -32,12 +33,7 @@ HEURISTICS: dict[str, Callable[..., Evaluator]] = {
     "hgn": _hgn,
 }
 
-ADMISSIBLE = {"blind", "hmax", "lmcut"}
-
-
-def register(name: str, factory: Callable[..., Evaluator]) -> None:
-    """Make a heuristic available by name (e.g. the learned STRIPS-HGN)."""
-    HEURISTICS[name] = factory
+ADMISSIBLE = {"blind", "hmax", "lmcut"}  # never overestimate: A* with them is optimal
 
 
 def make_heuristic(name: str, task: Task, **options) -> Evaluator:

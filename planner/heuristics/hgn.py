@@ -16,7 +16,7 @@ from planner.task import Task
 
 
 class HGNHeuristic:
-    def __init__(self, task: Task, model: str | None = None, steps: int | None = None, threads: int | None = None):
+    def __init__(self, task: Task, model: str | None = None, steps: int | None = None):
         import torch
 
         from planner.hgn.batching import TaskBatcher
@@ -31,8 +31,6 @@ class HGNHeuristic:
             self.hypergraph = build_hypergraph(task, self.net.config.max_senders, self.net.config.max_receivers)
         except ArityError as e:
             raise CheckpointError(f"model does not fit this task: {e}", str(model))
-        if threads:
-            torch.set_num_threads(threads)
         self.task = task
         self.batcher = TaskBatcher(self.hypergraph)
         self.goal_mask = task.pack(task.goal)

@@ -1,63 +1,68 @@
-"""Disjoint-union batches of hypergraphs (see model.GraphBatch).
+"""STRIPS-HGN inputs as PyTorch Geometric data: one `HypergraphData` per (task, state), batched
+by PyG's disjoint-union collation (`Batch.from_data_list`).
 
-`collate` joins samples of different tasks (training); `TaskBatcher` scores
-many states of one task (search), reusing the task's structure: only the
-node features change between states, so the tiled index tensors are built
-once per batch size and cached.
+A hypergraph is stored as PyG attributes: `x` (N, 2) node features, `edge_attr` (E, 3)
+hyperedge features, `u` (1, 2) global features, `senders` (E, S) and `receivers` (E, R) node
+indices with `sender_mask` / `receiver_mask` marking the real (non-padding) slots. PyG offsets
+`senders` and `receivers` by the node count of the graphs before them; `batch` says which graph
+each node belongs to and `edge_attr_batch` which graph each hyperedge belongs to.
+
+`collate` joins samples of different tasks (training); `TaskBatcher` scores many states of one
+task (search): only the node features change between states, so the batch of B copies of the
+task's structure is collated once per batch size and cached, and each call swaps in new `x`.
 """
 from __future__ import annotations
 
 import numpy as np
 import torch
+from planner.hgn.pyg import Batch, Data
 
 from planner.hgn.hypergraph import Hypergraph
-from planner.hgn.model import GraphBatch
+
+FOLLOW = ["edge_attr"]  # PyG builds `edge_attr_batch`, the graph of every hyperedge
 
 
-def _offset(idx: np.ndarray, offset: int) -> np.ndarray:
-    return np.where(idx >= 0, idx + offset, -1)
+class HypergraphData(Data):
+    """A PyG `Data` whose sender / receiver indices are offset by the node count when batched."""
+
+    def __inc__(self, key, value, *args, **kwargs):
+        if key in ("senders", "receivers"):
+            return self.num_nodes
+        return super().__inc__(key, value, *args, **kwargs)
 
 
-def collate(samples: list[tuple[Hypergraph, np.ndarray]]) -> GraphBatch:
-    """Batch (hypergraph, node features (N, 2)) pairs into one GraphBatch."""
-    nodes, edges, glob, send, recv, ng, eg = [], [], [], [], [], [], []
-    offset = 0
-    for i, (hg, feats) in enumerate(samples):
-        nodes.append(feats)
-        edges.append(hg.edge_features)
-        glob.append(hg.global_features)
-        send.append(_offset(hg.senders, offset))
-        recv.append(_offset(hg.receivers, offset))
-        ng.append(np.full(hg.n_nodes, i))
-        eg.append(np.full(hg.n_edges, i))
-        offset += hg.n_nodes
-    cat = lambda xs, dtype: torch.from_numpy(np.concatenate(xs).astype(dtype))
-    return GraphBatch(cat(nodes, np.float32), cat(edges, np.float32), torch.from_numpy(np.stack(glob)),
-                      cat(send, np.int64), cat(recv, np.int64), cat(ng, np.int64), cat(eg, np.int64))
+def hypergraph_data(hg: Hypergraph, node_features: np.ndarray) -> HypergraphData:
+    """The PyG data of `hg` with node features (N, 2) of one state."""
+    return HypergraphData(
+        x=torch.from_numpy(np.ascontiguousarray(node_features, dtype=np.float32)),
+        edge_attr=torch.from_numpy(hg.edge_features), u=torch.from_numpy(hg.global_features[None]),
+        senders=torch.from_numpy(np.maximum(hg.senders, 0)), sender_mask=torch.from_numpy(hg.senders >= 0),
+        receivers=torch.from_numpy(np.maximum(hg.receivers, 0)), receiver_mask=torch.from_numpy(hg.receivers >= 0))
+
+
+def collate(samples: list[tuple[Hypergraph, np.ndarray]]) -> Batch:
+    """One PyG `Batch` of (hypergraph, node features (N, 2)) pairs, in order."""
+    return Batch.from_data_list([hypergraph_data(hg, f) for hg, f in samples], follow_batch=FOLLOW)
 
 
 class TaskBatcher:
-    """Builds GraphBatches of B states of one task from their (B, N, 2) node features."""
+    """Builds the PyG `Batch` of B states of one task from their (B, N, 2) node features."""
+
+    MAX_CACHED = 64
 
     def __init__(self, hg: Hypergraph):
         self.hg = hg
-        self._cache: dict[int, tuple] = {}
+        self._cache: dict[int, Batch] = {}
 
-    def _structure(self, b: int):
+    def _structure(self, b: int) -> Batch:
         if b not in self._cache:
-            hg = self.hg
-            offsets = (np.arange(b) * hg.n_nodes)[:, None, None]
-            tile = lambda idx: torch.from_numpy(np.where(idx[None] >= 0, idx[None] + offsets, -1).reshape(-1, idx.shape[1]))
-            self._cache[b] = (
-                torch.from_numpy(np.tile(hg.edge_features, (b, 1))),
-                torch.from_numpy(np.tile(hg.global_features, (b, 1))),
-                tile(hg.senders), tile(hg.receivers),
-                torch.arange(b).repeat_interleave(hg.n_nodes), torch.arange(b).repeat_interleave(hg.n_edges))
-            if len(self._cache) > 64:
+            one = hypergraph_data(self.hg, np.zeros((self.hg.n_nodes, 2), np.float32))
+            self._cache[b] = Batch.from_data_list([one] * b, follow_batch=FOLLOW)
+            if len(self._cache) > self.MAX_CACHED:
                 self._cache.pop(next(iter(self._cache)))
         return self._cache[b]
 
-    def __call__(self, node_features: np.ndarray) -> GraphBatch:
-        b = node_features.shape[0]
-        edges, glob, send, recv, ng, eg = self._structure(b)
-        return GraphBatch(torch.from_numpy(node_features.reshape(-1, 2)), edges, glob, send, recv, ng, eg)
+    def __call__(self, node_features: np.ndarray) -> Batch:
+        batch = self._structure(node_features.shape[0])
+        batch.x = torch.from_numpy(np.ascontiguousarray(node_features, dtype=np.float32).reshape(-1, 2))
+        return batch

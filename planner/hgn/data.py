@@ -9,13 +9,13 @@ configuration matches.
 from __future__ import annotations
 
 import json
-import os
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from planner.files import write_atomic
 from planner.pddl import load_task
 from planner.task import Task
 from planner.validate import validate
@@ -58,10 +58,7 @@ def label_problems(domain: Path, problems: list[Path], source: str, cache_dir: P
     (cache_dir / source).mkdir(parents=True, exist_ok=True)
     with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
         for rec in pool.map(_solve, [(domain, p, config, time_limit) for p in todo]):
-            f = cache_dir / source / f"{rec['problem']}.json"
-            tmp = f.with_suffix(".tmp")
-            tmp.write_text(json.dumps(rec))
-            os.replace(tmp, f)
+            write_atomic(cache_dir / source / f"{rec['problem']}.json", json.dumps(rec))
             records[rec["problem"]] = rec
             if progress:
                 progress(rec)

@@ -1,9 +1,9 @@
 """STRIPS-HGN (Shen, Trevizan and Thiébaux, ICAPS 2020): a hypergraph network heuristic.
 
 Encode-process-decode over a batch of hypergraphs stored as one disjoint
-union (PyTorch Geometric's batching): nodes and hyperedges of all graphs are
-concatenated, sender / receiver indices are offset per graph, `node_graph` and
-`edge_graph` say which graph each belongs to. Message passing is gather
+union (a PyTorch Geometric `Batch`, see `planner.hgn.batching`): nodes and
+hyperedges of all graphs are concatenated, sender / receiver indices are offset
+per graph, `batch` and `edge_attr_batch` say which graph each belongs to. Message passing is gather
 (node latents of each hyperedge's senders and receivers, padded to the
 model's arities), update (MLPs), scatter-add (hyperedge latents onto their
 receivers; node and edge latents onto their graph).
@@ -21,6 +21,8 @@ from dataclasses import asdict, dataclass
 import torch
 from torch import nn
 
+from planner.hgn.pyg import Batch, scatter
+
 GLOBAL_SCALE = 0.01  # #nodes and #hyperedges are in the hundreds
 
 
@@ -35,22 +37,6 @@ class HGNConfig:
         return asdict(self)
 
 
-@dataclass
-class GraphBatch:
-    """A disjoint union of hypergraphs; padding indices point at row `n_nodes` (zeros)."""
-    nodes: torch.Tensor       # (N, 2)
-    edges: torch.Tensor       # (E, 3)
-    globals: torch.Tensor     # (G, 2)
-    senders: torch.Tensor     # (E, S) long
-    receivers: torch.Tensor   # (E, R) long
-    node_graph: torch.Tensor  # (N,) long
-    edge_graph: torch.Tensor  # (E,) long
-
-    @property
-    def n_graphs(self) -> int:
-        return self.globals.shape[0]
-
-
 def mlp(n_in: int, hidden: int, n_out: int | None = None) -> nn.Sequential:
     n_out = hidden if n_out is None else n_out
     layers = [nn.Linear(n_in, hidden), nn.ReLU(), nn.Linear(hidden, n_out)]
@@ -60,8 +46,8 @@ def mlp(n_in: int, hidden: int, n_out: int | None = None) -> nn.Sequential:
 
 
 def scatter_sum(values: torch.Tensor, index: torch.Tensor, size: int) -> torch.Tensor:
-    out = values.new_zeros((size, values.shape[1]))
-    return out.index_add_(0, index, values)
+    """Rows of `values` summed into `size` rows by `index` (PyG's scatter)."""
+    return scatter(values, index, dim=0, dim_size=size, reduce="sum")
 
 
 class STRIPSHGN(nn.Module):
@@ -75,28 +61,30 @@ class STRIPSHGN(nn.Module):
         self.global_block = mlp(2 * h + 2 * h, h)
         self.decoder = mlp(h, h, 1)
 
-    def forward(self, g: GraphBatch, steps: int | None = None) -> torch.Tensor:
-        """Estimates after each core step, shape (steps, n_graphs); raw (may be < 0)."""
+    def forward(self, g: Batch, steps: int | None = None) -> torch.Tensor:
+        """Estimates after each core step, shape (steps, graphs); raw (may be < 0).
+
+        `g` is a PyG batch of `planner.hgn.batching.HypergraphData`."""
         steps = self.config.steps if steps is None else steps
-        n_nodes, n_graphs = g.nodes.shape[0], g.n_graphs
-        v0, e0 = self.encode_node(g.nodes), self.encode_edge(g.edges)
-        u0 = self.encode_global(g.globals * GLOBAL_SCALE)
+        n_nodes, n_graphs = g.x.shape[0], g.u.shape[0]
+        v0, e0 = self.encode_node(g.x), self.encode_edge(g.edge_attr)
+        u0 = self.encode_global(g.u * GLOBAL_SCALE)
         v, e, u = v0, e0, u0
         pad = v0.new_zeros((1, v0.shape[1]))
-        valid_recv = g.receivers >= 0
         recv_edge = torch.arange(g.receivers.shape[0], device=v0.device).unsqueeze(1).expand_as(g.receivers)
-        recv_edge, recv_node = recv_edge[valid_recv], g.receivers[valid_recv]
-        senders = torch.where(g.senders >= 0, g.senders, n_nodes)
-        receivers = torch.where(g.receivers >= 0, g.receivers, n_nodes)
+        recv_edge, recv_node = recv_edge[g.receiver_mask], g.receivers[g.receiver_mask]
+        senders = torch.where(g.sender_mask, g.senders, n_nodes)  # padding reads the zero row
+        receivers = torch.where(g.receiver_mask, g.receivers, n_nodes)
+        node_graph, edge_graph = g.batch, g.edge_attr_batch
         outputs = []
         for _ in range(steps):
             table = torch.cat([v, pad])
-            u_edge = torch.cat([u0, u], 1)[g.edge_graph]
+            u_edge = torch.cat([u0, u], 1)[edge_graph]
             e = self.edge_block(torch.cat([e0, e, table[senders].flatten(1), table[receivers].flatten(1), u_edge], 1))
             incoming = scatter_sum(e[recv_edge], recv_node, n_nodes)
-            v = self.node_block(torch.cat([v0, v, incoming, torch.cat([u0, u], 1)[g.node_graph]], 1))
-            u = self.global_block(torch.cat([u0, u, scatter_sum(v, g.node_graph, n_graphs),
-                                             scatter_sum(e, g.edge_graph, n_graphs)], 1))
+            v = self.node_block(torch.cat([v0, v, incoming, torch.cat([u0, u], 1)[node_graph]], 1))
+            u = self.global_block(torch.cat([u0, u, scatter_sum(v, node_graph, n_graphs),
+                                             scatter_sum(e, edge_graph, n_graphs)], 1))
             outputs.append(self.decoder(u).squeeze(1))
         return torch.stack(outputs)
 

@@ -3,13 +3,11 @@
 Deterministic for a seed: weights are initialised from it and each epoch's
 shuffle is drawn from (seed, epoch), so a resumed run continues exactly where
 it stopped. After every epoch the training state (weights, optimiser,
-scheduler, counters) is written to OUT/.train-state/ as safetensors + JSON,
+scheduler, counters) is written to OUT/.train-state/state.safetensors (planner.train_state),
 and the best model so far (lowest validation loss) to OUT/ as a checkpoint.
 """
 from __future__ import annotations
 
-import json
-import os
 import random
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -22,6 +20,7 @@ from planner.hgn.checkpoint import save_model
 from planner.hgn.data import Sample
 from planner.hgn.hypergraph import build_hypergraph, max_arities
 from planner.hgn.model import HGNConfig, STRIPSHGN, hgn_loss
+from planner.train_state import load_training_state, save_training_state
 
 
 @dataclass
@@ -39,6 +38,20 @@ class TrainConfig:
     seed: int = 0
 
 
+def training_metadata(train_blocks: list[int], per_size: int, seed: int, labels: str, label_time_limit: float,
+                      problems_solved: int, states: int, code_version: str, init_from: str | None = None) -> dict:
+    """What a STRIPS-HGN checkpoint records about its data beside the hyper-parameters."""
+    from planner.hgn.data import LABEL_SOURCES
+
+    data = {"generator": "domains.blocksworld.generator (uniform states)", "train_blocks": train_blocks,
+            "per_size": per_size, "seed": seed, "labels": labels,
+            "label_planner": f"fast-downward {LABEL_SOURCES[labels]}", "label_time_limit_s": label_time_limit,
+            "problems_solved": problems_solved, "states": states}
+    if init_from:
+        data["init_from"] = str(init_from)
+    return {"domain": "blocksworld", "code_version": code_version, "data": data}
+
+
 def split_problems(problems: list[str], fraction: float, seed: int) -> tuple[set, set]:
     """Validation problems are a seeded random `fraction` of the problems (at least one)."""
     order = sorted(problems)
@@ -51,38 +64,6 @@ def _featurise(tasks, samples, arities):
     graphs = {name: build_hypergraph(t, *arities) for name, t in tasks.items()}
     feats = [graphs[s.problem].node_features(s.state[None], tasks[s.problem].n_facts)[0] for s in samples]
     return [(graphs[s.problem], f) for s, f in zip(samples, feats)], torch.tensor([s.label for s in samples])
-
-
-def _save_state(path: Path, model, opt, sched, info: dict) -> None:
-    from safetensors.torch import save_file
-    path.mkdir(parents=True, exist_ok=True)
-    tensors = {f"model.{k}": v.detach().contiguous() for k, v in model.state_dict().items()}
-    opt_state = opt.state_dict()
-    for i, st in opt_state["state"].items():
-        for k, v in st.items():
-            tensors[f"opt.{i}.{k}"] = torch.as_tensor(v).contiguous()
-    meta = {"info": info, "param_groups": opt_state["param_groups"], "scheduler": sched.state_dict()}
-    save_file(tensors, str(path / ".state.tmp"))
-    (path / ".state.json.tmp").write_text(json.dumps(meta))
-    os.replace(path / ".state.tmp", path / "state.safetensors")
-    os.replace(path / ".state.json.tmp", path / "state.json")
-
-
-def _load_state(path: Path, model, opt, sched) -> dict | None:
-    from safetensors.torch import load_file
-    if not (path / "state.json").exists() or not (path / "state.safetensors").exists():
-        return None
-    tensors = load_file(str(path / "state.safetensors"))
-    meta = json.loads((path / "state.json").read_text())
-    model.load_state_dict({k[6:]: v for k, v in tensors.items() if k.startswith("model.")})
-    state: dict = {}
-    for k, v in tensors.items():
-        if k.startswith("opt."):
-            _, i, name = k.split(".", 2)
-            state.setdefault(int(i), {})[name] = v
-    opt.load_state_dict({"state": state, "param_groups": meta["param_groups"]})
-    sched.load_state_dict(meta["scheduler"])
-    return meta["info"]
 
 
 def evaluate(model, items, targets, batch_size=256) -> dict:
@@ -126,7 +107,7 @@ def train(tasks: dict, samples: list[Sample], cfg: TrainConfig, out_dir: str | P
     info = {"epoch": 0, "best_val": float("inf"), "bad_epochs": 0, "history": []}
     state_dir = out / ".train-state"
     if resume:
-        info = _load_state(state_dir, model, opt, sched) or info
+        info = load_training_state(state_dir, model, opt, sched) or info
     bar = tqdm(range(info["epoch"], cfg.epochs), initial=info["epoch"], total=cfg.epochs, disable=not progress,
                desc="train-gnn", unit="epoch")
     for epoch in bar:
@@ -155,6 +136,6 @@ def train(tasks: dict, samples: list[Sample], cfg: TrainConfig, out_dir: str | P
         else:
             info["bad_epochs"] += 1
         info["epoch"] = epoch + 1
-        _save_state(state_dir, model, opt, sched, info)
+        save_training_state(state_dir, model, opt, sched, info)
         bar.set_postfix(train=f"{total / len(order):.3f}", val=f"{val['loss']:.3f}", mae=f"{val['mae']:.2f}")
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"]}

@@ -1,20 +1,57 @@
-"""robosuite environments of the project. Importing this package registers them with
-`robosuite.make` (robosuite registers every `ManipulationEnv` subclass on definition)."""
+"""robosuite environments of the project, made by name: `make_env("blocks", ...)`.
+
+This package is the one place that prepares the simulator's process: importing it sets
+`MUJOCO_GL=egl` (headless rendering) unless already set and keeps robosuite's start-up
+warnings (private macro file, robosuite_models, mink, gym) out of the output unless `VERBOSE`
+(the CLI's `--verbose`). robosuite itself loads only with an env (`make_env`, `env_class`);
+importing `skills.sim.blocks` / `skills.sim.pick_place` registers its env with `robosuite.make`.
+"""
+from __future__ import annotations
+
+import importlib
 import importlib.util
+import logging
+import os
 
-# Mesa's software OpenGL (llvmpipe, behind MUJOCO_GL=egl) and triton (which torch imports lazily,
-# e.g. from torch.optim) carry different LLVMs: importing triton after an EGL context exists
-# segfaults the process. Loading it first is safe, so do that wherever it is installed.
-if importlib.util.find_spec("triton") is not None:
-    import triton  # noqa: F401
-from skills.sim.blocks import TabletopBlocks  # noqa: E402
-from skills.sim.pick_place import PickPlaceBins  # noqa: E402
+os.environ.setdefault("MUJOCO_GL", "egl")
+VERBOSE = False
+ROBOTS = {"ur5e": ("UR5e", "Robotiq85Gripper"), "panda": ("Panda", "PandaGripper")}  # agent, demonstrator
+ENVS = {"blocks": ("skills.sim.blocks", "TabletopBlocks"), "pick-place": ("skills.sim.pick_place", "PickPlaceBins")}
 
-ENVS = {"blocks": TabletopBlocks, "pick-place": PickPlaceBins}
+
+def _quiet_robosuite(record: logging.LogRecord) -> bool:
+    return VERBOSE or record.levelno >= logging.ERROR
+
+
+logging.getLogger("robosuite_logs").addFilter(_quiet_robosuite)  # robosuite's own logger
+
+
+def preload_triton() -> None:
+    """Import triton, if installed, before the first rendering context exists.
+
+    Mesa's software OpenGL (llvmpipe, behind MUJOCO_GL=egl) and triton (which torch imports
+    lazily, e.g. from torch.optim) carry different LLVMs: importing triton after an EGL context
+    exists segfaults the process; importing it first is safe."""
+    if importlib.util.find_spec("triton") is not None:
+        import triton  # noqa: F401
+
+
+def env_class(env: str):
+    """The env class of `env` ("blocks" or "pick-place"); ValueError for another name.
+
+    Its module, and robosuite with it, is imported with robosuite's start-up prints (gym /
+    gymnasium) kept off stdout unless `VERBOSE`."""
+    import contextlib
+    import io
+
+    if env not in ENVS:
+        raise ValueError(f"unknown env {env!r}; choose from {', '.join(ENVS)}")
+    module, name = ENVS[env]
+    with contextlib.nullcontext() if VERBOSE else contextlib.redirect_stdout(io.StringIO()):
+        return getattr(importlib.import_module(module), name)
 
 
 def make_env(env: str, **kwargs):
-    """The environment `env` ("blocks" or "pick-place"); keyword arguments go to its constructor."""
-    if env not in ENVS:
-        raise ValueError(f"unknown env {env!r}; choose from {', '.join(ENVS)}")
-    return ENVS[env](**kwargs)
+    """The environment `env`; keyword arguments go to its constructor."""
+    preload_triton()
+    return env_class(env)(**kwargs)

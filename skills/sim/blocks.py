@@ -9,14 +9,13 @@ from __future__ import annotations
 import numpy as np
 from robosuite.models.objects import BoxObject
 
-from domains.blocksworld.generator import Towers
-from skills.sim.objects import COLOURS, FixedPlace, add_static_box
-from skills.sim.tabletop import TABLE_TOP_Z, TabletopEnv
+from domains.blocksworld.state import Towers
+from domains.blocksworld.tabletop import (COLOURS, CUBE_HALF, SLOT_CENTERS, SLOT_NAMES, TABLE_TOP_Z, check_cubes,
+                                          on_table, rests_on)
+from skills.sim.objects import FixedPlace, add_static_box
+from skills.sim.tabletop import TabletopEnv
 
-CUBE_HALF = 0.025
 SLOT_HALF = (0.035, 0.035, 0.0005)
-SLOT_CENTERS = [(x, y) for x in (-0.07, 0.07) for y in (-0.16, 0.0, 0.16)]
-SLOT_NAMES = [f"slot{i}" for i in range(len(SLOT_CENTERS))]
 YAW_NOISE = np.radians(10.0)
 XY_NOISE = 0.008
 
@@ -33,11 +32,7 @@ class TabletopBlocks(TabletopEnv):
         self.scene: tuple[Towers, list[str]] | None = None
         super().__init__(**kwargs)
 
-    @staticmethod
-    def check_cubes(cubes) -> None:
-        """Raise ValueError unless `cubes` are 3-6 distinct known colours."""
-        if set(cubes) - set(COLOURS) or not 3 <= len(cubes) <= 6 or len(set(cubes)) != len(cubes):
-            raise ValueError(f"cubes must be 3-6 distinct colours of {', '.join(COLOURS)}; got {list(cubes)}")
+    check_cubes = staticmethod(check_cubes)
 
     def _make_objects(self) -> dict:
         return {c: BoxObject(name=c, size=[CUBE_HALF] * 3, rgba=COLOURS[c], density=400,
@@ -95,9 +90,7 @@ class TabletopBlocks(TabletopEnv):
         """`obj` rests on cube `place`, or stands on the table inside slot `place`."""
         pos = self.object_pose(obj)[0]
         if place in self.fixed_places:
-            return abs(pos[2] - TABLE_TOP_Z - CUBE_HALF) < 0.012 and self.slot_of(pos) == place
-        from skills.sim.symbolic import rests_on
-
+            return on_table(pos) and self.slot_of(pos) == place
         return rests_on(pos, self.object_pose(place)[0])
 
     def free_slots(self) -> list[str]:
@@ -105,3 +98,12 @@ class TabletopBlocks(TabletopEnv):
         taken = {self.slot_of(self.object_pose(c)[0]) for c in self.cubes
                  if self.object_pose(c)[0][2] < TABLE_TOP_Z + 3 * CUBE_HALF}
         return [s for s in SLOT_NAMES if s not in taken]
+
+    def cube_positions(self) -> dict[str, np.ndarray]:
+        """Each cube's centre, world frame (metres)."""
+        return {c: self.object_pose(c)[0] for c in self.cubes}
+
+    def held_cubes(self) -> list[str]:
+        """Cubes the gripper holds off the table (finger contacts, and lifted above a resting cube's height)."""
+        return [c for c in self.cubes
+                if self.is_grasping(c) and self.object_pose(c)[0][2] > TABLE_TOP_Z + CUBE_HALF + 0.005]

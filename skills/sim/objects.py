@@ -11,16 +11,6 @@ import numpy as np
 
 from skills.sim.camera import box_corners
 
-COLOURS: dict[str, tuple[float, float, float, float]] = {
-    "red": (0.85, 0.1, 0.1, 1.0),
-    "green": (0.1, 0.7, 0.15, 1.0),
-    "blue": (0.1, 0.25, 0.9, 1.0),
-    "yellow": (0.95, 0.85, 0.1, 1.0),
-    "cyan": (0.1, 0.8, 0.85, 1.0),
-    "magenta": (0.8, 0.15, 0.8, 1.0),
-}
-
-
 @dataclass(frozen=True)
 class FixedPlace:
     """A place that never moves: a table slot or a bin. `half_size` bounds its 3-D box."""

@@ -8,16 +8,17 @@ from __future__ import annotations
 import numpy as np
 from robosuite.models.objects import BoxObject
 
-from skills.sim.objects import COLOURS, FixedPlace, add_static_box
-from skills.sim.tabletop import TABLE_TOP_Z, TabletopEnv
+from domains.blocksworld.tabletop import COLOURS, TABLE_TOP_Z
+from skills.sim.objects import FixedPlace, add_static_box
+from skills.sim.tabletop import TabletopEnv
 
 BOX_COLOURS = ("red", "green", "blue", "yellow")
 BOX_HALF = (0.02, 0.02, 0.03)
 BIN_NAMES = [f"bin{i}" for i in range(4)]
 BIN_Y = (-0.24, -0.08, 0.08, 0.24)
 BIN_X = 0.12
-BIN_HALF = (0.07, 0.07, 0.03)  # outer half sizes; walls 1 cm thick
-WALL = 0.005
+BIN_HALF = (0.07, 0.07, 0.03)  # outer half sizes
+WALL = 0.005  # thickness of the bins' walls and floor, metres
 SPAWN_X = -0.12
 SPAWN_HALF = (0.03, 0.075)  # each spawn slot is 6 x 15 cm
 SPAWN_MARGIN = 0.025

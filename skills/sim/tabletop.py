@@ -14,11 +14,11 @@ from robosuite.models.arenas import TableArena
 from robosuite.models.tasks import ManipulationTask
 from robosuite.utils.camera_utils import get_real_depth_map
 
+from domains.blocksworld.tabletop import TABLE_TOP_Z
 from skills.sim import camera as cam
+from skills.sim import ROBOTS, preload_triton
 from skills.sim.objects import FixedPlace
 
-ROBOTS = {"ur5e": ("UR5e", "Robotiq85Gripper"), "panda": ("Panda", "PandaGripper")}
-TABLE_TOP_Z = 0.8
 EYE_IN_HAND = "robot0_eye_in_hand"
 
 
@@ -36,6 +36,7 @@ class TabletopEnv(ManipulationEnv):
                  seed: int | None = None, control_freq: int = 20, horizon: int = 500):
         if robot not in ROBOTS:
             raise ValueError(f"unknown robot {robot!r}; choose from {', '.join(ROBOTS)}")
+        preload_triton()
         self.robot_key = robot
         self.camera_size = int(camera_size)
         self.camera_names = ["front"] + ([EYE_IN_HAND] if eye_in_hand else [])

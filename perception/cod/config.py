@@ -1,0 +1,52 @@
+"""Configuration of the Conditioned Object Detector (COD) and its target-only variant (CTOD).
+
+Every hyper-parameter of the network lives here and is written to the checkpoint's config.json.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+COD_CLASSES = ("target", "no-target", "target-place", "no-target-place")
+CTOD_CLASSES = ("target", "no-target")
+VARIANTS = {"cod": COD_CLASSES, "ctod": CTOD_CLASSES}
+
+
+@dataclass
+class CODConfig:
+    """A FiLM-conditioned detector: agent encoder of three residual stages (widths w, 2w, 4w,
+    stride 8), a (2+1)-D encoder of `demo_frames` demonstration frames giving the task embedding,
+    FiLM (gamma, beta from the embedding) after every stage, and torchvision's two-stage
+    Faster R-CNN head (RPN + RoI heads) on the last feature map."""
+
+    variant: str = "cod"
+    width: int = 32
+    blocks_per_stage: int = 1
+    image_size: int = 128
+    demo_frames: int = 4
+    demo_size: int = 64
+    embedding: int = 128
+    embedding_channels: int = 16  # the embedding, tiled over the last feature map (0: FiLM only)
+    anchor_sizes: tuple[int, ...] = (12, 24, 48)
+    aspect_ratios: tuple[float, ...] = (0.5, 1.0, 2.0)
+    roi_size: int = 7
+    box_head: int = 128
+    rpn_train: tuple[int, int] = (300, 100)  # proposals before / after NMS, training
+    rpn_test: tuple[int, int] = (150, 50)
+    rois_per_image: int = 64  # RoIs sampled per training image (torchvision's default 512: RoIAlign's backward dominates)
+    detections_per_image: int = 20
+    picks: tuple[str, ...] = ()  # names a command can pick / place: an auxiliary head predicts them
+    places: tuple[str, ...] = ()  # from the task embedding, so that it encodes the command
+    def __post_init__(self):
+        if self.variant not in VARIANTS:
+            raise ValueError(f"unknown variant {self.variant!r}; choose from {', '.join(VARIANTS)}")
+        self.anchor_sizes, self.aspect_ratios = tuple(self.anchor_sizes), tuple(self.aspect_ratios)
+        self.rpn_train, self.rpn_test = tuple(self.rpn_train), tuple(self.rpn_test)
+        self.picks, self.places = tuple(self.picks), tuple(self.places)
+
+    @property
+    def classes(self) -> tuple[str, ...]:
+        """Box classes in label order (label 0 is torchvision's background, so class i is label i + 1)."""
+        return VARIANTS[self.variant]
+
+    def to_dict(self) -> dict:
+        return asdict(self)

@@ -1,0 +1,140 @@
+"""COD evaluation with the thesis' metrics (Tables 2.1-2.4) on fresh scripted-expert rollouts.
+
+Per frame and per class (target, target-place): the top-scoring predicted box of that class is
+a true positive if its IoU with the ground-truth box of that class is >= 0.5, a false positive
+otherwise; no predicted box is a false negative. Precision@0.5 = TP / (TP + FP), Recall@0.5 =
+TP / (TP + FN), IoU avg = the mean IoU of the top-scoring box with the ground truth over the
+frames where one is predicted. False positives are also counted by phase (reaching: until the
+object is lifted; placing: after).
+"""
+from __future__ import annotations
+
+import random
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import torch
+
+from perception.cod.config import COD_CLASSES
+
+SCORED = ("target", "target-place")
+
+
+def box_iou(a, b) -> float:
+    ix = max(0.0, min(a[2], b[2]) - max(a[0], b[0]))
+    iy = max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
+    inter = ix * iy
+    union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
+    return inter / union if union > 0 else 0.0
+
+
+@dataclass
+class ClassScore:
+    tp: int = 0
+    fp: int = 0
+    fn: int = 0
+    ious: list[float] = field(default_factory=list)
+    fp_reaching: int = 0
+    fp_placing: int = 0
+
+    def add(self, predicted, truth, reaching: bool) -> None:
+        """One frame: `predicted` the top-scoring box of the class or None, `truth` its true box."""
+        if predicted is None:
+            self.fn += 1
+            return
+        iou = box_iou(predicted, truth)
+        self.ious.append(iou)
+        if iou >= 0.5:
+            self.tp += 1
+        else:
+            self.fp += 1
+            self.fp_reaching += reaching
+            self.fp_placing += not reaching
+
+    def summary(self) -> dict:
+        return {"precision@0.5": self.tp / max(self.tp + self.fp, 1), "recall@0.5": self.tp / max(self.tp + self.fn, 1),
+                "iou_avg": float(np.mean(self.ious)) if self.ious else 0.0, "frames": self.tp + self.fp + self.fn,
+                "false_positives_reaching": self.fp_reaching, "false_positives_placing": self.fp_placing}
+
+
+def top_boxes(detection: dict, classes) -> dict[str, np.ndarray]:
+    """Class name -> the top-scoring box of that class in a torchvision detection dict."""
+    out = {}
+    for box, label, score in zip(detection["boxes"], detection["labels"], detection["scores"]):
+        name = classes[int(label) - 1]
+        if name not in out:  # detections come sorted by score
+            out[name] = box.numpy()
+    return out
+
+
+def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, scores: dict) -> float:
+    """Detect on agent frames (N, S, S, 3) uint8 and add each frame to `scores`; seconds spent detecting."""
+    classes = model.config.classes
+    start = time.perf_counter()
+    detections = [model.detect(torch.from_numpy(img).permute(2, 0, 1)[None].float() / 255, embedding)[0]
+                  for img in images]
+    seconds = time.perf_counter() - start
+    for det, frame_boxes, frame_labels, phase in zip(detections, boxes, labels, reaching):
+        top = top_boxes(det, classes)
+        for name in SCORED:
+            if name not in classes:
+                continue
+            rows = np.flatnonzero(frame_labels == COD_CLASSES.index(name))
+            if len(rows):
+                scores[name].add(top.get(name), frame_boxes[rows[0]], bool(phase))
+    return seconds
+
+
+def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int = 8, progress=None) -> dict:
+    """Fresh episodes (seeds from `seed`, scenes unseen in training), each scored against a fresh
+    demonstration of its command; per class metrics, ms per frame and per demo embedding."""
+    from perception.cod.data import AGENT_ROBOT, add_episode
+    from skills.commands import variations
+    from skills.demonstrations import demonstrate
+    from skills.episodes import run_episode_retrying
+    from skills.sim import make_env
+
+    c = model.config
+    rng = random.Random(seed)
+    scores = {name: ClassScore() for name in SCORED if name in c.classes}
+    envs: dict[tuple, object] = {}
+    detect_s, embed_s, frames = 0.0, 0.0, 0
+    try:
+        for i in range(episodes):
+            cubes = tuple(_cube_set(rng)) if env_name == "blocks" else ()
+            key = cubes or (env_name,)
+            if key not in envs:
+                extra = {"cubes": list(cubes)} if cubes else {}
+                envs[key] = make_env(env_name, robot=AGENT_ROBOT, camera_size=c.image_size, **extra)
+            env = envs[key]
+            variation = rng.choice(variations(env_name, cubes) if cubes else variations(env_name))
+            episode_seed = 10_000_019 * (seed + 1) + i
+            episode, _, _ = run_episode_retrying(env, variation, episode_seed, render=False)
+            out: dict = {}
+            add_episode(out, env, AGENT_ROBOT, i, episode.steps["states"], episode.steps["phases"],
+                        {"labels": episode.labels, "variation": variation}, c.image_size, agent_frames, 0, 0)
+            clip = demonstrate(variation, cubes or None, seed=episode_seed + 1, frames=c.demo_frames,
+                               size=c.demo_size, camera_size=c.image_size)
+            start = time.perf_counter()
+            with torch.inference_mode():
+                embedding = model.embed_demo(torch.from_numpy(clip).permute(0, 3, 1, 2)[None].float() / 255)[0]
+            embed_s += time.perf_counter() - start
+            detect_s += score_frames(model, np.asarray(out["images"]), out["boxes"], np.asarray(out["labels"]),
+                                     out["reaching"], embedding, scores)
+            frames += len(out["images"])
+            if progress:
+                progress(1)
+    finally:
+        for env in envs.values():
+            env.close()
+    result = {name: s.summary() for name, s in scores.items()}
+    result.update(ms_per_frame=1000 * detect_s / max(frames, 1), ms_per_demo_embedding=1000 * embed_s / max(episodes, 1),
+                  episodes=episodes, frames=frames, env=env_name, seed=seed)
+    return result
+
+
+def _cube_set(rng: random.Random) -> list[str]:
+    from domains.blocksworld.tabletop import COLOURS, MAX_CUBES, MIN_CUBES
+
+    return rng.sample(list(COLOURS), rng.randint(MIN_CUBES, MAX_CUBES))

@@ -1,0 +1,199 @@
+"""The Conditioned Object Detector (thesis ch. 2): which box is the commanded object, which the place.
+
+    agent image (B, 3, H, W) --ResNet stages, FiLM after each--> feature map (B, 4w, H/8, W/8)
+    demo frames (D, T, 3, h, w) --(2+1)-D conv encoder--> task embedding (D, E)
+    [feature map, tiled embedding] --torchvision Faster R-CNN (RPN + RoI heads)--> boxes, class, score
+
+FiLM: each stage's output x becomes x * (1 + gamma) + beta, with (gamma, beta) a linear map of
+the task embedding, so the same image gives other boxes for another demonstration. A linear map
+of the embedding is also tiled over the last feature map as `embedding_channels` extra channels,
+and the box head FiLM-modulates each RoI's representation with it (`ConditionedBoxHead`): with
+FiLM on the backbone alone, a detector trained from scratch on this CPU budget learned to ignore
+the demonstration (telling the commanded cube from the others needs colour-selective features
+that only the conditioning itself rewards). The
+embedding is computed once per demonstration (`embed_demo`) and reused for every agent frame
+conditioned on it (`detect(images, embedding)`), as an episode does. Images are float in [0, 1].
+"""
+from __future__ import annotations
+
+import torch
+from torch import nn
+from torchvision.models.detection import FasterRCNN
+from torchvision.models.detection.anchor_utils import AnchorGenerator
+from torchvision.models.detection.faster_rcnn import FastRCNNPredictor, TwoMLPHead
+from torchvision.ops import MultiScaleRoIAlign
+
+from perception.cod.config import CODConfig
+
+IMAGE_MEAN, IMAGE_STD = (0.5, 0.5, 0.5), (0.25, 0.25, 0.25)
+
+
+def norm(channels: int) -> nn.GroupNorm:
+    return nn.GroupNorm(min(8, channels), channels)
+
+
+class ResidualBlock(nn.Module):
+    """Two 3x3 convolutions with a skip connection (a 1x1 projection when the shape changes)."""
+
+    def __init__(self, c_in: int, c_out: int, stride: int):
+        super().__init__()
+        self.body = nn.Sequential(
+            nn.Conv2d(c_in, c_out, 3, stride, 1, bias=False), norm(c_out), nn.ReLU(inplace=True),
+            nn.Conv2d(c_out, c_out, 3, 1, 1, bias=False), norm(c_out))
+        self.skip = (nn.Identity() if stride == 1 and c_in == c_out else
+                     nn.Sequential(nn.Conv2d(c_in, c_out, 1, stride, bias=False), norm(c_out)))
+
+    def forward(self, x):
+        return torch.relu(self.body(x) + self.skip(x))
+
+
+class AgentEncoder(nn.Module):
+    """Stem (stride 2) and three residual stages of widths w, 2w, 4w (strides 1, 2, 2): stride 8.
+    `forward(x, film)` applies FiLM (a list of (gamma, beta) per stage) after every stage."""
+
+    def __init__(self, width: int, blocks: int):
+        super().__init__()
+        self.widths = (width, 2 * width, 4 * width)
+        self.stem = nn.Sequential(nn.Conv2d(3, width, 3, 2, 1, bias=False), norm(width), nn.ReLU(inplace=True))
+        stages, c_in = [], width
+        for c_out, stride in zip(self.widths, (1, 2, 2)):
+            stages.append(nn.Sequential(ResidualBlock(c_in, c_out, stride),
+                                        *(ResidualBlock(c_out, c_out, 1) for _ in range(blocks - 1))))
+            c_in = c_out
+        self.stages = nn.ModuleList(stages)
+
+    def forward(self, x, film):
+        x = self.stem(x)
+        for stage, (gamma, beta) in zip(self.stages, film):
+            x = stage(x) * (1 + gamma[:, :, None, None]) + beta[:, :, None, None]
+        return x
+
+
+class VideoEncoder(nn.Module):
+    """(2+1)-D convolutions over (D, 3, T, h, w) demonstration frames and their differences to the
+    first frame (what moved): per block a spatial 1x3x3 conv (stride 2 in space) then a temporal
+    3x1x1 conv; global average pool; MLP to `embedding`."""
+
+    def __init__(self, width: int, embedding: int):
+        super().__init__()
+        layers, c_in = [], 6
+        for c_out in (width, 2 * width, 4 * width):
+            layers += [nn.Conv3d(c_in, c_out, (1, 3, 3), (1, 2, 2), (0, 1, 1)), nn.ReLU(inplace=True),
+                       nn.Conv3d(c_out, c_out, (3, 1, 1), 1, (1, 0, 0)), nn.ReLU(inplace=True)]
+            c_in = c_out
+        self.convs = nn.Sequential(*layers)
+        self.head = nn.Sequential(nn.Linear(c_in, embedding), nn.ReLU(inplace=True), nn.Linear(embedding, embedding))
+
+    def forward(self, frames):
+        motion = frames - frames[:, :, :1]  # what the demonstration moved
+        return self.head(self.convs(torch.cat([frames, motion], dim=1)).mean(dim=(2, 3, 4)))
+
+
+class ConditionedDetector(nn.Module):
+    def __init__(self, config: CODConfig):
+        super().__init__()
+        self.config = config
+        c = config
+        self.encoder = AgentEncoder(c.width, c.blocks_per_stage)
+        self.video = VideoEncoder(c.width, c.embedding)
+        self.film = nn.ModuleList(nn.Linear(c.embedding, 2 * w) for w in self.encoder.widths)
+        for layer in self.film:  # start near the identity modulation, with gradients into the video encoder
+            nn.init.normal_(layer.weight, std=0.01)
+            nn.init.zeros_(layer.bias)
+        self.tile = nn.Linear(c.embedding, c.embedding_channels) if c.embedding_channels else None
+        self.aux_pick = nn.Linear(c.embedding, len(c.picks)) if c.picks else None
+        self.aux_place = nn.Linear(c.embedding, len(c.places)) if c.places else None
+        self.head = _faster_rcnn(c, self.encoder.widths[-1], c.embedding_channels)
+
+    def embed_demo(self, frames: torch.Tensor) -> torch.Tensor:
+        """Task embeddings (D, E) of demonstrations (D, T, 3, h, w) in [0, 1]."""
+        frames = (frames - 0.5) / 0.25
+        return self.video(frames.permute(0, 2, 1, 3, 4))
+
+    def command_loss(self, embedding: torch.Tensor, picks: torch.Tensor, places: torch.Tensor) -> torch.Tensor:
+        """Auxiliary loss: cross-entropy of the commanded pick and place (indices into config.picks /
+        config.places) predicted from demonstration embeddings (D, E); 0 without the heads."""
+        if self.aux_pick is None:
+            return embedding.new_zeros(())
+        return (nn.functional.cross_entropy(self.aux_pick(embedding), picks)
+                + nn.functional.cross_entropy(self.aux_place(embedding), places))
+
+    def features(self, images: torch.Tensor, embedding: torch.Tensor) -> torch.Tensor:
+        """The FiLM-conditioned feature map of normalised images (B, 3, H, W), one embedding row each."""
+        film = [layer(embedding).chunk(2, dim=1) for layer in self.film]
+        features = self.encoder(images, film)
+        if self.tile is None:
+            return features
+        tiled = self.tile(embedding)[:, :, None, None].expand(-1, -1, *features.shape[-2:])
+        return torch.cat([features, tiled], dim=1)
+
+    def forward(self, images: torch.Tensor, embedding: torch.Tensor, targets: list[dict] | None = None):
+        """Training (with `targets`, torchvision's list of {"boxes", "labels"}): the loss dict.
+        Inference: per image {"boxes" (K, 4) pixels, "labels" (K,) in 1..classes, "scores" (K,)}."""
+        head = self.head
+        sizes = [tuple(images.shape[-2:])] * len(images)
+        batch, targets = head.transform(list(images), targets)
+        maps = {"0": self.features(batch.tensors, embedding)}
+        proposals, rpn_losses = head.rpn(batch, maps, targets)
+        detections, roi_losses = head.roi_heads(maps, proposals, batch.image_sizes, targets)
+        if self.training:
+            return {**rpn_losses, **roi_losses}
+        return head.transform.postprocess(detections, batch.image_sizes, sizes)
+
+    @torch.inference_mode()
+    def detect(self, images: torch.Tensor, embedding: torch.Tensor) -> list[dict]:
+        """Detections of images (B, 3, H, W) in [0, 1]; `embedding` (E,) or (B, E)."""
+        if embedding.dim() == 1:
+            embedding = embedding.expand(len(images), -1)
+        return self(images, embedding)
+
+
+class _FeatureMapBackbone(nn.Module):
+    """What torchvision's FasterRCNN constructor needs of a backbone (its channel count); the
+    conditioned features are computed by ConditionedDetector.features, not here."""
+
+    def __init__(self, channels: int):
+        super().__init__()
+        self.out_channels = channels
+
+    def forward(self, x):  # never called
+        raise RuntimeError("the conditioned detector computes its features itself")
+
+
+class ConditionedBoxHead(nn.Module):
+    """torchvision's TwoMLPHead with FiLM on its hidden layer: pooled RoI features (R, C + K, r, r)
+    whose last K channels hold the tiled task embedding; the embedding (their mean) gives
+    (gamma, beta) for the RoI's representation, so the classifier can tell the commanded object
+    from the others by what the demonstration shows."""
+
+    def __init__(self, channels: int, embedding_channels: int, roi_size: int, hidden: int):
+        super().__init__()
+        self.visual = channels
+        self.fc6 = nn.Linear(channels * roi_size ** 2, hidden)
+        self.fc7 = nn.Linear(hidden, hidden)
+        self.film = nn.Linear(embedding_channels, 2 * hidden)
+
+    def forward(self, x):
+        condition = x[:, self.visual:].mean(dim=(2, 3))
+        gamma, beta = self.film(condition).chunk(2, dim=1)
+        h = torch.relu(self.fc6(x[:, :self.visual].flatten(1)))
+        return torch.relu(self.fc7(h * (1 + gamma) + beta))
+
+
+def _faster_rcnn(c: CODConfig, channels: int, embedding_channels: int) -> FasterRCNN:
+    """torchvision's Faster R-CNN parts sized for small images: one feature map, a small box head
+    (conditioned when the feature map carries the tiled embedding)."""
+    anchors = AnchorGenerator(sizes=(c.anchor_sizes,), aspect_ratios=(c.aspect_ratios,))
+    roi_pool = MultiScaleRoIAlign(featmap_names=["0"], output_size=c.roi_size, sampling_ratio=2)
+    classes = len(c.classes) + 1  # + background
+    return FasterRCNN(
+        _FeatureMapBackbone(channels + embedding_channels), num_classes=None, min_size=c.image_size, max_size=c.image_size,
+        image_mean=list(IMAGE_MEAN), image_std=list(IMAGE_STD), rpn_anchor_generator=anchors,
+        box_roi_pool=roi_pool,
+        box_head=(ConditionedBoxHead(channels, embedding_channels, c.roi_size, c.box_head) if embedding_channels
+                  else TwoMLPHead(channels * c.roi_size ** 2, c.box_head)),
+        box_predictor=FastRCNNPredictor(c.box_head, classes),
+        rpn_pre_nms_top_n_train=c.rpn_train[0], rpn_post_nms_top_n_train=c.rpn_train[1],
+        rpn_pre_nms_top_n_test=c.rpn_test[0], rpn_post_nms_top_n_test=c.rpn_test[1],
+        box_detections_per_img=c.detections_per_image, box_score_thresh=0.01,
+        box_batch_size_per_image=c.rois_per_image)

@@ -1,0 +1,170 @@
+"""Training the Conditioned Object Detector: torchvision's Faster R-CNN losses, AdamW, cosine decay.
+
+A batch holds `demos_per_batch` demonstrations and, for each, `frames_per_demo` agent frames of
+the same command from other episodes: each demonstration is embedded once and its embedding
+reused for its frames. The validation split holds out whole agent episodes (scene
+configurations), or, with `holdout_variations`, whole command variations (the thesis'
+generalisation test). Deterministic for a seed: each epoch's grouping is drawn from (seed,
+epoch), so a resumed run continues exactly where it stopped. After every epoch the training
+state goes to OUT/.train-state/ and the best model (lowest validation loss) to OUT/.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from perception.cod.checkpoint import save_detector
+from perception.cod.config import CODConfig
+from perception.cod.data import FrameSet
+from perception.cod.model import ConditionedDetector
+from planner.train_state import load_training_state, save_training_state
+
+
+@dataclass
+class CODTrainConfig:
+    epochs: int = 8
+    demos_per_batch: int = 4
+    frames_per_demo: int = 4
+    lr: float = 1e-3
+    weight_decay: float = 1e-4
+    warmup_steps: int = 100
+    val_fraction: float = 0.1
+    holdout_variations: list[str] = field(default_factory=list)
+    seed: int = 0
+
+
+def split_episodes(frames: FrameSet, cfg: CODTrainConfig) -> tuple[np.ndarray, np.ndarray]:
+    """(train, validation) frame indices: held-out variations, else a seeded fraction of episodes."""
+    if cfg.holdout_variations:
+        val = np.isin(frames.variation, cfg.holdout_variations)
+    else:
+        episodes = np.unique(frames.episode)
+        rng = np.random.default_rng(cfg.seed)
+        held = rng.choice(episodes, max(1, round(len(episodes) * cfg.val_fraction)), replace=False)
+        val = np.isin(frames.episode, held)
+    return np.flatnonzero(~val), np.flatnonzero(val)
+
+
+def make_groups(frames: FrameSet, indices: np.ndarray, per_demo: int, rng) -> list[tuple[int, np.ndarray]]:
+    """Shuffled (demonstration, agent frames) groups: the frames of each variation in chunks of
+    `per_demo`, each chunk with a random demonstration of that variation (frames of a variation
+    without any demonstration are left out)."""
+    demos_of: dict[str, np.ndarray] = {}
+    for v in np.unique(frames.demo_variation):
+        demos_of[v] = np.flatnonzero(frames.demo_variation == v)
+    groups = []
+    for v in np.unique(frames.variation[indices]):
+        if v not in demos_of:
+            continue
+        mine = rng.permutation(indices[frames.variation[indices] == v])
+        for i in range(0, len(mine), per_demo):
+            groups.append((int(rng.choice(demos_of[v])), mine[i:i + per_demo]))
+    order = rng.permutation(len(groups))
+    return [groups[i] for i in order]
+
+
+def batch_tensors(frames: FrameSet, groups, classes: int):
+    """(images (B, 3, S, S), demos (D, T, 3, s, s), frames per demo, torchvision targets) of groups."""
+    idx = np.concatenate([g for _, g in groups])
+    images = torch.from_numpy(frames.images[idx]).permute(0, 3, 1, 2).float() / 255
+    demos = torch.from_numpy(frames.demos[[d for d, _ in groups]]).permute(0, 1, 4, 2, 3).float() / 255
+    counts = torch.tensor([len(g) for _, g in groups])
+    targets = []
+    for i in idx:
+        keep = (frames.labels[i] >= 0) & (frames.labels[i] < classes)
+        targets.append({"boxes": torch.from_numpy(frames.boxes[i][keep]),
+                        "labels": torch.from_numpy(frames.labels[i][keep].astype(np.int64) + 1)})
+    return images, demos, counts, targets
+
+
+def command_parts(variation: str) -> tuple[str, str]:
+    """'blocks/red/green' -> ('red', 'green'): what a command picks and where it places it."""
+    _, pick, place = variation.split("/")
+    return pick, place
+
+
+def step_loss(model: ConditionedDetector, frames: FrameSet, groups) -> torch.Tensor:
+    """Detection losses of a batch of groups, plus the auxiliary command loss of its demonstrations."""
+    c = model.config
+    images, demos, counts, targets = batch_tensors(frames, groups, len(c.classes))
+    embedding = model.embed_demo(demos)
+    loss = sum(model(images, embedding.repeat_interleave(counts, dim=0), targets).values())
+    if c.picks:
+        parts = [command_parts(frames.demo_variation[d]) for d, _ in groups]
+        picks = torch.tensor([c.picks.index(p) for p, _ in parts])
+        places = torch.tensor([c.places.index(q) for _, q in parts])
+        loss = loss + model.command_loss(embedding, picks, places)
+    return loss
+
+
+def validation_loss(model, frames: FrameSet, indices: np.ndarray, cfg: CODTrainConfig) -> float:
+    groups = make_groups(frames, indices, cfg.frames_per_demo, np.random.default_rng([cfg.seed, 10**6]))
+    total, count = 0.0, 0
+    with torch.no_grad():  # torchvision's detectors give losses in training mode only
+        for i in range(0, len(groups), cfg.demos_per_batch):
+            chunk = groups[i:i + cfg.demos_per_batch]
+            n = sum(len(g) for _, g in chunk)
+            total += step_loss(model, frames, chunk).item() * n
+            count += n
+    return total / max(count, 1)
+
+
+def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: Path, metadata: dict,
+          resume: bool = True, progress: bool = True) -> dict:
+    """Train on `frames`, writing the best model to `out_dir`; returns the summary."""
+    from tqdm import tqdm
+
+    out = Path(out_dir)
+    torch.manual_seed(cfg.seed)
+    if not model_cfg.picks:  # the command vocabulary of the auxiliary heads, from the data
+        parts = [command_parts(v) for v in np.unique(frames.demo_variation)]
+        model_cfg = replace(model_cfg, picks=tuple(sorted({p for p, _ in parts})),
+                            places=tuple(sorted({q for _, q in parts})))
+    model = ConditionedDetector(model_cfg)
+    train_idx, val_idx = split_episodes(frames, cfg)
+    batches = math.ceil(len(make_groups(frames, train_idx, cfg.frames_per_demo, np.random.default_rng(0)))
+                        / cfg.demos_per_batch)
+    total_steps = max(1, batches * cfg.epochs)
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay, foreach=True)
+    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: min(1.0, (s + 1) / cfg.warmup_steps)
+                                              * 0.5 * (1 + math.cos(math.pi * min(s, total_steps) / total_steps)))
+    info = {"epoch": 0, "best_val": float("inf"), "history": [], "train_seconds": 0.0}
+    state_dir = out / ".train-state"
+    if resume:
+        info = load_training_state(state_dir, model, opt, sched) or info
+    for epoch in range(info["epoch"], cfg.epochs):
+        model.train()
+        torch.manual_seed(cfg.seed * 100_003 + epoch)  # the heads' box sampling: the same after a resume
+        groups = make_groups(frames, train_idx, cfg.frames_per_demo, np.random.default_rng([cfg.seed, epoch]))
+        start, total, seen = time.perf_counter(), 0.0, 0
+        bar = tqdm(range(0, len(groups), cfg.demos_per_batch), desc=f"train-cod epoch {epoch + 1}/{cfg.epochs}",
+                   unit="batch", disable=not progress)
+        for i in bar:
+            chunk = groups[i:i + cfg.demos_per_batch]
+            loss = step_loss(model, frames, chunk)
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            sched.step()
+            n = sum(len(g) for _, g in chunk)
+            total, seen = total + loss.item() * n, seen + n
+            bar.set_postfix(loss=f"{total / seen:.3f}", fps=f"{seen / (time.perf_counter() - start):.1f}")
+        seconds = time.perf_counter() - start
+        val = validation_loss(model, frames, val_idx, cfg) if len(val_idx) else total / max(seen, 1)
+        info["train_seconds"] += seconds
+        info["history"].append({"epoch": epoch + 1, "train_loss": total / max(seen, 1), "val_loss": val,
+                                "frames_per_second": seen / seconds, "lr": opt.param_groups[0]["lr"]})
+        if val < info["best_val"]:
+            info["best_val"] = val
+            summary = {"epochs_trained": epoch + 1, "best_val_loss": val, "train_frames": len(train_idx),
+                       "val_frames": len(val_idx), "frames_per_second": seen / seconds}
+            save_detector(model, out, {**metadata, "training": {**asdict(cfg), **summary}})
+        info["epoch"] = epoch + 1
+        save_training_state(state_dir, model, opt, sched, info)
+    return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],
+            "train_seconds": info["train_seconds"]}

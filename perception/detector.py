@@ -1,0 +1,60 @@
+"""The `cod` perception: the scene's facts from the Conditioned Object Detector's boxes.
+
+The detector is conditioned on one demonstration clip, made once per run by
+`demonstration(cubes, frames, size)` (e.g. the scripted Panda moving one of the scene's cubes): every cube then gets a target,
+no-target or target-place box. The boxes (all but the no-target-place slots) go with the depth
+image and the camera model through `perception.scene_state` to 3-D centres and facts.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+MIN_SCORE = 0.5
+CAMERA = "front"
+
+
+class CODPerception:
+    name = "cod"
+
+    def __init__(self, model: str | Path = "checkpoints/cod-blocks", demonstration=None):
+        from perception.cod.checkpoint import load_detector
+
+        self.model, self.config = load_detector(model, "blocks")
+        self.config_model = self.model.config
+        self.demonstration = demonstration
+        self._embedding = None
+        self.last_boxes, self.last_classes = np.zeros((0, 4)), []
+
+    def embedding(self, cubes):
+        import torch
+
+        if self._embedding is None:
+            if self.demonstration is None:
+                raise ValueError("the cod perception needs a demonstration clip to condition on")
+            clip = torch.from_numpy(np.asarray(self.demonstration(list(cubes), self.config_model.demo_frames,
+                                                                 self.config_model.demo_size)))
+            with torch.inference_mode():
+                self._embedding = self.model.embed_demo(clip.permute(0, 3, 1, 2)[None].float() / 255)[0]
+        return self._embedding
+
+    def boxes(self, image: np.ndarray, cubes) -> tuple[np.ndarray, list[str]]:
+        """(object boxes (K, 4) in pixels, their classes): detections above MIN_SCORE that are not
+        other places."""
+        import torch
+
+        tensor = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1)[None].float() / 255
+        det = self.model.detect(tensor, self.embedding(cubes))[0]
+        classes = self.model.config.classes
+        keep = [i for i, (label, score) in enumerate(zip(det["labels"], det["scores"]))
+                if score >= MIN_SCORE and classes[int(label) - 1] != "no-target-place"]
+        return det["boxes"][keep].numpy(), [classes[int(det["labels"][i]) - 1] for i in keep]
+
+    def __call__(self, env) -> set[str]:
+        from perception.scene_state import scene_facts
+
+        frame = env.camera_image(CAMERA, depth=True)
+        intrinsics, pose = env.camera_model(CAMERA)
+        self.last_boxes, self.last_classes = self.boxes(frame["rgb"], env.cubes)
+        return scene_facts(self.last_boxes, frame["rgb"], frame["depth"], intrinsics, pose, env.cubes)

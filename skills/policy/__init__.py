@@ -1,0 +1,38 @@
+"""Skill policies behind one interface, chosen by name.
+
+A policy is made once per run, ``make_policy(name, **options)``, and drives one
+pick-and-place skill at a time:
+
+- ``policy.reset(env, command)`` starts a skill (a learned policy renders or
+  embeds its demonstration here, once per skill);
+- ``policy.act(observation) -> (action, phase)`` gives the next action (7,)
+  (the arm's normalised OSC_POSE deltas and the gripper command) and the index
+  of the phase it belongs to; ``observation`` holds proprioception
+  (``robot0_joint_pos``, ``robot0_gripper_qpos``, ``robot0_eef_pos``) and one
+  ``<camera>_image`` per name in ``policy.cameras``;
+- ``policy.done`` says the skill has finished.
+
+`skills.episodes.execute_command(env, command, policy)` runs one skill with it.
+Adding one: a module with a class of that shape, and one line in POLICIES.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+
+def _scripted(**options):
+    from skills.policy.scripted import ScriptedPolicy
+
+    return ScriptedPolicy(**options)
+
+
+POLICIES: dict[str, Callable] = {
+    "scripted": _scripted,
+}
+
+
+def make_policy(name: str, **options):
+    """The policy `name`; KeyError for an unknown name."""
+    if name not in POLICIES:
+        raise KeyError(f"unknown policy '{name}' (choose from {', '.join(POLICIES)})")
+    return POLICIES[name](**options)

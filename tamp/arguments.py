@@ -1,0 +1,75 @@
+"""Argument types, the help formatter and option groups that several subcommands share."""
+from __future__ import annotations
+
+import argparse
+import math
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
+    """Descriptions as written; every option's default shown after its help."""
+
+
+def positive(kind):
+    """An argparse type: a finite `kind` (int or float) > 0."""
+    def parse(text):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a {kind.__name__}, got '{text}'")
+        if not math.isfinite(value) or value <= 0:
+            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
+        return value
+    parse.__name__ = f"positive {kind.__name__}"
+    return parse
+
+
+def size_range(text: str) -> list[int]:
+    """'5-10' or '3,4,11' -> sizes."""
+    try:
+        sizes = []
+        for part in text.split(","):
+            lo, _, hi = part.partition("-")
+            sizes += list(range(int(lo), int(hi or lo) + 1))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected sizes like 5-10 or 3,4,11, got '{text}'")
+    if not sizes or min(sizes) < 1:
+        raise argparse.ArgumentTypeError(f"sizes must be >= 1, got '{text}'")
+    return sizes
+
+
+def add_subcommand(sub, name: str, help: str, description: str | None = None) -> argparse.ArgumentParser:
+    """A subcommand parser with the shared formatter."""
+    return sub.add_parser(name, help=help, description=description or help, formatter_class=HelpFormatter)
+
+
+def add_heuristic_arguments(p: argparse.ArgumentParser) -> None:
+    """--heuristic (from the registry) and the learned heuristic's --model / --hgn-steps."""
+    from planner.heuristics import HEURISTICS
+
+    p.add_argument("--heuristic", choices=sorted(HEURISTICS), default="lmcut", help="search heuristic")
+    p.add_argument("--model", default=None, metavar="PATH", help="STRIPS-HGN checkpoint folder (for --heuristic hgn)")
+    p.add_argument("--hgn-steps", type=positive(int), default=None, metavar="M",
+                   help="message-passing steps at inference, 1..trained (default: as trained)")
+
+
+def heuristic_options(args) -> dict:
+    """The keyword options of `make_heuristic` for the parsed heuristic arguments."""
+    from planner.errors import PlanningInputError
+
+    if args.heuristic != "hgn":
+        if args.model is not None or args.hgn_steps is not None:
+            raise PlanningInputError(f"--model and --hgn-steps are for --heuristic hgn, not {args.heuristic}")
+        return {}
+    return {"model": args.model, "steps": args.hgn_steps}
+
+
+def add_verbose(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--verbose", action="store_true", help="show the simulator's start-up warnings")
+
+
+def apply_verbose(args) -> None:
+    """Let robosuite's start-up warnings through when --verbose was given."""
+    if getattr(args, "verbose", False):
+        import skills.sim
+
+        skills.sim.VERBOSE = True

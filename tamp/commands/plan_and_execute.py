@@ -1,0 +1,106 @@
+"""`tamp plan-and-execute`: a BlocksWorld problem as a simulated scene; perceive, plan, act, check, re-plan."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from tamp.arguments import (add_heuristic_arguments, add_subcommand, add_verbose, apply_verbose, heuristic_options,
+                            positive)
+from tamp.exitcodes import EXECUTION_FAILED, EXIT_OF_STATUS, SUCCESS
+
+
+def add_parser(sub) -> None:
+    from domains import DEFAULT_SCENE_PROBLEM
+    from perception import PERCEPTION
+    from skills.policy import POLICIES
+    from skills.sim import ROBOTS
+
+    p = add_subcommand(sub, "plan-and-execute", "perceive, plan, execute skills, check, re-plan",
+                       "Build a BlocksWorld problem's initial state as a simulated tabletop scene, then perceive, "
+                       "plan with A*, execute each pick-and-place skill, check its effects and re-plan from the "
+                       "perceived state until the goal holds.")
+    p.add_argument("--problem", type=Path, default=DEFAULT_SCENE_PROBLEM,
+                   help="PDDL problem of the scene, cubes named by colour (the bundled default scene)")
+    add_heuristic_arguments(p)
+    p.add_argument("--time-limit", type=positive(float), default=60.0, metavar="S", help="seconds per plan")
+    p.add_argument("--robot", choices=list(ROBOTS), default="ur5e", help="the arm that executes the skills")
+    p.add_argument("--perception", choices=list(PERCEPTION), default="ground-truth",
+                   help="how the scene's facts are perceived")
+    p.add_argument("--cod-model", type=Path, default=Path("checkpoints/cod-blocks"), metavar="DIR",
+                   help="detector checkpoint for --perception cod")
+    p.add_argument("--skills", choices=list(POLICIES), default="scripted", help="the policy that runs each skill")
+    p.add_argument("--seed", type=int, default=0, help="seed of the simulation")
+    p.add_argument("--plan-only", action="store_true", help="print the plan and its skills, do not simulate")
+    p.add_argument("--video", type=Path, default=None,
+                   help="write the execution as .mp4 or .gif with ground-truth boxes (renders every step)")
+    p.add_argument("--camera-size", type=positive(int), default=128, metavar="PX", help="square image size")
+    add_verbose(p)
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from domains import BLOCKSWORLD_DOMAIN
+    from planner import load_task
+    from tamp.pipeline import describe_plan, scene_from_task
+
+    task = load_task(BLOCKSWORLD_DOMAIN, args.problem)
+    scene_from_task(task)  # a problem that is no tabletop scene fails here, before any simulation
+    planner = _planner(args)
+    print(f"Scene {task.describe()}")
+    if args.plan_only:
+        result = planner(task)
+        print("\n".join(describe_plan(result)))
+        return EXIT_OF_STATUS[result.status]
+    return _execute(args, task, planner)
+
+
+def _planner(args):
+    from planner.heuristics import make_heuristic
+    from planner.search import search
+
+    options = heuristic_options(args)
+    return lambda task: search(task, make_heuristic(args.heuristic, task, **options), "astar",
+                               time_limit=args.time_limit, heuristic_name=args.heuristic)
+
+
+def _execute(args, task, planner) -> int:
+    from perception import make_perception
+    from skills.policy import make_policy
+    from tamp.pipeline import describe_plan, plan_and_execute
+
+    if args.video and args.video.suffix.lower() not in (".mp4", ".gif"):
+        from planner.errors import PlanningInputError
+        raise PlanningInputError("--video must end in .mp4 or .gif", str(args.video))
+    apply_verbose(args)
+    print(f"Executing in simulation: robot {args.robot}, perception {args.perception}, skills {args.skills}")
+
+    def planner_printing(start):
+        result = planner(start)
+        print("\n".join(describe_plan(result)))
+        return result
+
+    frames = [] if args.video else None
+    run = plan_and_execute(task, planner_printing, make_perception(args.perception, **_perception_options(args)),
+                           make_policy(args.skills),
+                           robot=args.robot, seed=args.seed, frames=frames, camera_size=args.camera_size)
+    if args.video:
+        from skills.replay import write_video
+        stride = 2 if args.video.suffix.lower() == ".gif" else 1  # GIFs: every other frame at half the rate
+        print(f"wrote {write_video(frames[::stride], args.video, 20 // stride)}")
+    done = sum(r.as_expected for r in run.skills)
+    print(f"Goal reached: {'yes' if run.goal_reached else 'no'} ({len(run.skills)} skill(s) executed, "
+          f"{done} as expected, {len(run.plans)} plan(s))" + ("" if run.goal_reached else f": {run.reason}"))
+    if not run.goal_reached and run.plans and not run.plans[-1].solved:
+        return EXIT_OF_STATUS[run.plans[-1].status]
+    return SUCCESS if run.goal_reached else EXECUTION_FAILED
+
+
+def _perception_options(args) -> dict:
+    """Options of the chosen perception: the detector's checkpoint and its demonstration for `cod`."""
+    if args.perception != "cod":
+        return {}
+    from skills.demonstrations import demonstrate
+
+    def demonstration(cubes, frames, size):  # the Panda moving the scene's first cube onto its second
+        return demonstrate(f"blocks/{cubes[0]}/{cubes[1]}", cubes, seed=args.seed + 1, frames=frames, size=size,
+                           camera_size=args.camera_size)
+    return {"model": args.cod_model, "demonstration": demonstration}

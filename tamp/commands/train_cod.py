@@ -1,0 +1,69 @@
+"""`tamp train-cod`: train the Conditioned Object Detector (COD / CTOD) on episode datasets."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from tamp.arguments import add_subcommand, add_verbose, apply_verbose, positive
+from tamp.exitcodes import SUCCESS
+
+
+def add_parser(sub) -> None:
+    from perception.cod.config import CODConfig, VARIANTS
+    from skills.sim import ENVS
+
+    d = CODConfig()
+    p = add_subcommand(sub, "train-cod", "train the conditioned object detector",
+                       "Pair agent (UR5e) and demonstrator (Panda) episodes of the same command variation, render "
+                       "the frames the detector uses from the stored states (cached in --cache), train, and write "
+                       "OUT/config.json + OUT/model.safetensors (best validation loss). Resumes a run in OUT.")
+    p.add_argument("--env", choices=list(ENVS), required=True, help="the task the datasets hold")
+    p.add_argument("--data", type=Path, nargs="+", required=True, metavar="DATASET",
+                   help="agent and demonstrator datasets (tamp collect, --no-render is enough)")
+    p.add_argument("--variant", choices=list(VARIANTS), default="cod",
+                   help="cod: target and place boxes; ctod: target only")
+    p.add_argument("--out", type=Path, required=True, help="checkpoint folder")
+    p.add_argument("--width", type=positive(int), default=d.width, help="channels of the first stage (w, 2w, 4w)")
+    p.add_argument("--image-size", type=positive(int), default=d.image_size, metavar="PX", help="agent image size")
+    p.add_argument("--agent-frames", type=positive(int), default=8, help="frames rendered per agent episode")
+    p.add_argument("--epochs", type=positive(int), default=8, help="passes over the training frames")
+    p.add_argument("--lr", type=positive(float), default=1e-3, help="AdamW peak learning rate")
+    p.add_argument("--holdout-variations", default="", metavar="KEYS",
+                   help="comma-separated variation keys validated on and never trained on (default: none)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
+    p.add_argument("--cache", type=Path, default=Path("runs/cod-frames"), help="rendered frames, per dataset")
+    p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
+    add_verbose(p)
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from perception.cod import data
+    from perception.cod.config import CODConfig
+    from perception.cod.train import CODTrainConfig, train
+    from planner.errors import PlanningInputError
+    from tamp import __version__
+    from tqdm import tqdm
+
+    apply_verbose(args)
+    missing = [str(p) for p in args.data if not p.exists()]
+    if missing:
+        from skills.errors import DatasetError
+        raise DatasetError(f"{missing[0]}: no such dataset")
+    model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size)
+    holdout = [v for v in args.holdout_variations.split(",") if v]
+    with tqdm(desc="render frames", unit="episode") as bar:
+        frames = data.load(args.data, args.env, args.cache, model_cfg.image_size, args.agent_frames,
+                           model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update)
+    unknown = sorted(set(holdout) - set(frames.variation))
+    if unknown:
+        raise PlanningInputError(f"--holdout-variations: {unknown[0]} is not a variation of the data")
+    print(f"{len(frames)} agent frames of {len(set(frames.episode))} episodes, {len(frames.demos)} demonstrations, "
+          f"{len(set(frames.variation))} variations")
+    cfg = CODTrainConfig(epochs=args.epochs, lr=args.lr, holdout_variations=holdout, seed=args.seed)
+    metadata = {"env": args.env, "code_version": __version__,
+                "data": {"datasets": [str(p) for p in args.data], "agent_frames_per_episode": args.agent_frames,
+                         "agent_frames": len(frames), "demonstrations": len(frames.demos)}}
+    summary = train(frames, model_cfg, cfg, args.out, metadata, resume=not args.no_resume)
+    print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
+          f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
+    return SUCCESS

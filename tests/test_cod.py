@@ -1,0 +1,199 @@
+"""The Conditioned Object Detector: shapes, conditioning, learning, checkpoints, resume, scene to facts."""
+import numpy as np
+import pytest
+import torch
+
+from perception.cod.checkpoint import load_detector, save_detector
+from perception.cod.config import CODConfig
+from perception.cod.data import MAX_BOXES, FrameSet
+from perception.cod.model import ConditionedDetector
+from perception.cod.train import CODTrainConfig, step_loss, train
+from tamp.cli import main
+from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT
+
+TINY = dict(width=8, embedding=16, image_size=64, demo_size=32, box_head=32, anchor_sizes=(8, 16),
+            picks=("blue", "red"), places=("slot",))
+SQUARES = {"red": ((230, 30, 30), (8, 8, 24, 24)), "blue": ((30, 30, 230), (36, 36, 52, 52))}
+
+
+def synthetic_frames(n=16) -> FrameSet:
+    """Images with a red and a blue square, each twice: as variation 'red' (red is the target) and
+    as 'blue' (blue is): only the demonstration, a clip tinted by its variation's colour, tells
+    which square is the target."""
+    rng = np.random.default_rng(0)
+    images = np.full((n, 64, 64, 3), 200, np.uint8)
+    boxes = np.full((n, MAX_BOXES, 4), np.nan, np.float32)
+    labels = np.full((n, MAX_BOXES), -1, np.int8)
+    variation = np.array(["blocks/red/slot", "blocks/blue/slot"] * (n // 2))
+    for i in range(n):
+        shift = rng.integers(-3, 4, 2) if i % 2 == 0 else shift
+        for k, (name, (colour, box)) in enumerate(SQUARES.items()):
+            x1, y1, x2, y2 = np.array(box) + np.r_[shift, shift]
+            images[i, y1:y2, x1:x2] = colour
+            boxes[i, k] = (x1, y1, x2, y2)
+            labels[i, k] = 0 if f"blocks/{name}/slot" == variation[i] else 1  # target / no-target
+    demos = np.stack([np.broadcast_to(np.array(SQUARES[v][0], np.uint8), (4, 32, 32, 3)) for v in ("red", "blue")])
+    return FrameSet(images, boxes, labels, np.arange(n), np.ones(n, bool), variation, demos.copy(),
+                    np.array(["blocks/red/slot", "blocks/blue/slot"]))
+
+
+def tiny_model(seed=0):
+    torch.manual_seed(seed)
+    return ConditionedDetector(CODConfig(**TINY))
+
+
+def clip(frames, k):
+    return torch.from_numpy(frames.demos[k]).permute(0, 3, 1, 2)[None].float() / 255
+
+
+def image(frames, i):
+    return torch.from_numpy(frames.images[i]).permute(2, 0, 1)[None].float() / 255
+
+
+def test_detections_have_torchvision_shapes():
+    model = tiny_model().eval()
+    frames = synthetic_frames(2)
+    embedding = model.embed_demo(clip(frames, 0))
+    assert embedding.shape == (1, 16)
+    det = model.detect(torch.cat([image(frames, 0), image(frames, 1)]), embedding[0])
+    assert len(det) == 2
+    for d in det:
+        assert d["boxes"].shape[1] == 4 and len(d["boxes"]) == len(d["labels"]) == len(d["scores"])
+        assert set(d["labels"].tolist()) <= {1, 2, 3, 4}
+
+
+@pytest.fixture(scope="module")
+def trained_tiny():
+    frames = synthetic_frames()
+    model = tiny_model()
+    opt = torch.optim.AdamW(model.parameters(), lr=3e-3)
+    groups = [(0, np.array([0, 2, 4, 6])), (1, np.array([1, 3, 5, 7]))]  # the same 4 images, both ways
+    model.train()
+    losses = []
+    for _ in range(100):
+        loss = step_loss(model, frames, groups)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(loss.item())
+    return model.eval(), frames, losses
+
+
+def test_loss_falls_on_a_tiny_dataset(trained_tiny):
+    _, _, losses = trained_tiny
+    assert np.mean(losses[-5:]) < 0.5 * np.mean(losses[:3])
+
+
+def test_film_conditioning_changes_the_target_box(trained_tiny):
+    """The same image, two demonstrations: the top 'target' box moves from one square to the other."""
+    model, frames, _ = trained_tiny
+    tops = []
+    for k in (0, 1):
+        det = model.detect(image(frames, 8), model.embed_demo(clip(frames, k))[0])[0]
+        target = det["boxes"][det["labels"] == 1]
+        assert len(target), f"no target box for demonstration {k}"
+        tops.append(target[0].numpy())
+    red, blue = frames.boxes[8, 0], frames.boxes[8, 1]
+    assert np.abs(tops[0] - red).max() < 6 and np.abs(tops[1] - blue).max() < 6
+
+
+def test_saved_detector_reloads_to_identical_outputs(trained_tiny, tmp_path):
+    model, frames, _ = trained_tiny
+    save_detector(model, tmp_path / "cod", {"env": "blocks"})
+    again, config = load_detector(tmp_path / "cod", "blocks")
+    emb = model.embed_demo(clip(frames, 1))[0]
+    a, b = model.detect(image(frames, 3), emb)[0], again.detect(image(frames, 3), again.embed_demo(clip(frames, 1))[0])[0]
+    assert torch.equal(a["boxes"], b["boxes"]) and torch.equal(a["scores"], b["scores"])
+    assert config["model"]["width"] == 8 and config["format"] == "cod/1"
+    with pytest.raises(Exception, match="trained on 'blocks', not 'pick-place'"):
+        load_detector(tmp_path / "cod", "pick-place")
+
+
+def test_training_resumes_where_it_stopped(tmp_path, monkeypatch):
+    """A run killed after its first epoch, rerun with the same settings, ends bit for bit where an
+    uninterrupted run ends."""
+    import perception.cod.train as cod_train
+    from safetensors.torch import load_file
+
+    frames = synthetic_frames()
+    cfg = CODTrainConfig(epochs=2, demos_per_batch=2, frames_per_demo=2, warmup_steps=2, val_fraction=0.25, seed=1)
+    real_save = cod_train.save_training_state
+
+    def save_then_die(*args):
+        real_save(*args)
+        raise KeyboardInterrupt  # the kill, right after epoch 1's state is on disk
+
+    monkeypatch.setattr(cod_train, "save_training_state", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        train(frames, CODConfig(**TINY), cfg, tmp_path / "resumed", {}, progress=False)
+    monkeypatch.setattr(cod_train, "save_training_state", real_save)
+    summary = train(frames, CODConfig(**TINY), cfg, tmp_path / "resumed", {}, progress=False)
+    train(frames, CODConfig(**TINY), cfg, tmp_path / "straight", {}, progress=False)
+    a = load_file(str(tmp_path / "resumed" / ".train-state" / "state.safetensors"))
+    b = load_file(str(tmp_path / "straight" / ".train-state" / "state.safetensors"))
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    assert summary["epochs"] == 2 and len(summary["history"]) == 2
+
+
+def test_bad_checkpoints_are_one_line(tmp_path, capsys):
+    assert main(["eval-cod", "--model", str(tmp_path / "none"), "--env", "blocks"]) == BAD_CHECKPOINT
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    (bad / "config.json").write_text('{"format": "cod/1", "env": "blocks", "model": {"width": 8}}')
+    (bad / "model.safetensors").write_bytes(b"not weights")
+    assert main(["eval-cod", "--model", str(bad), "--env", "blocks"]) == BAD_CHECKPOINT
+    err = capsys.readouterr().err.splitlines()
+    assert len(err) == 2 and "checkpoint folder not found" in err[0] and "corrupt weights" in err[1]
+
+
+def test_train_cod_refuses_a_dataset_of_the_other_env(tmp_path, capsys):
+    assert main(["collect", "--env", "pick-place", "--episodes", "1", "--no-render", "--out",
+                 str(tmp_path / "pp.hdf5")]) == 0
+    capsys.readouterr()
+    code = main(["train-cod", "--env", "blocks", "--data", str(tmp_path / "pp.hdf5"), "--out", str(tmp_path / "m"),
+                 "--cache", str(tmp_path / "cache")])
+    err = capsys.readouterr().err
+    assert code == BAD_DATASET and "a pick-place dataset, not blocks" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("goal, message", [("pink on red", "no block 'pink'"), ("red on red", "on itself"),
+                                           ("red on green, red on blue", "also asked")])
+def test_impossible_goals_are_bad_input(goal, message, capsys):
+    code = main(["perceive", "--perception", "ground-truth", "--cubes", "red,green,blue", "--goal", goal])
+    err = capsys.readouterr().err
+    assert code == BAD_INPUT and message in err and err.count("\n") == 1
+
+
+def test_perceive_prints_the_facts_and_the_problem(capsys):
+    assert main(["perceive", "--perception", "ground-truth", "--cubes", "red,green,blue", "--seed", "2",
+                 "--goal", "red on green, green on blue"]) == 0
+    out = capsys.readouterr().out
+    assert "(handempty)" in out and "(:goal (and" in out and "(on red green)" in out and "(on green blue)" in out
+
+
+def test_scene_to_facts_recovers_the_state_from_boxes_and_depth():
+    """Ground-truth boxes + the rendered depth + the camera model give exactly the true state, on
+    random 3-6-cube scenes (towers up to 6 high)."""
+    import random
+
+    from domains.blocksworld.tabletop import COLOURS
+    from perception.ground_truth import ground_truth_facts
+    from perception.scene_state import scene_facts
+    from skills.sim import make_env
+
+    rng = random.Random(3)
+    checked = 0
+    for trial in range(4):
+        cubes = rng.sample(list(COLOURS), 3 + trial)
+        env = make_env("blocks", cubes=cubes, seed=trial)
+        for _ in range(3):
+            env.reset()
+            for _ in range(15):
+                env.step(np.r_[np.zeros(6), -1.0])
+            frame = env.camera_image("front")
+            intrinsics, pose = env.camera_model("front")
+            boxes = env.ground_truth_boxes("front")[:len(cubes)]
+            assert scene_facts(boxes, frame["rgb"], frame["depth"], intrinsics, pose, cubes) == ground_truth_facts(env), env.scene
+            checked += 1
+        env.close()
+    assert checked == 12
