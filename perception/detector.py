@@ -1,7 +1,8 @@
 """The `cod` perception: the scene's facts from the Conditioned Object Detector's boxes.
 
-The detector is conditioned on one demonstration clip, made once per run by
-`demonstration(cubes, frames, size)` (e.g. the scripted Panda moving one of the scene's cubes): every cube then gets a target,
+The detector is conditioned on a demonstration clip, made once per set of cubes by
+`demonstration(variation, cubes, frames, size)`: the scripted Panda moving the scene's first cube
+onto its second: every cube then gets a target,
 no-target or target-place box. The boxes (all but the no-target-place slots) go with the depth
 image and the camera model through `perception.scene_state` to 3-D centres and facts.
 """
@@ -13,31 +14,34 @@ import numpy as np
 
 MIN_SCORE = 0.5
 CAMERA = "front"
+DEFAULT_MODEL = Path("checkpoints/cod-blocks")
 
 
 class CODPerception:
     name = "cod"
 
-    def __init__(self, model: str | Path = "checkpoints/cod-blocks", demonstration=None):
+    def __init__(self, model: str | Path = DEFAULT_MODEL, demonstration=None):
         from perception.cod.checkpoint import load_detector
 
         self.model, self.config = load_detector(model, "blocks")
-        self.config_model = self.model.config
         self.demonstration = demonstration
-        self._embedding = None
+        self._embeddings: dict[tuple, object] = {}
         self.last_boxes, self.last_classes = np.zeros((0, 4)), []
 
     def embedding(self, cubes):
+        """The task embedding the detector is conditioned on for a scene of `cubes` (made once)."""
         import torch
 
-        if self._embedding is None:
+        key = tuple(cubes)
+        if key not in self._embeddings:
             if self.demonstration is None:
-                raise ValueError("the cod perception needs a demonstration clip to condition on")
-            clip = torch.from_numpy(np.asarray(self.demonstration(list(cubes), self.config_model.demo_frames,
-                                                                 self.config_model.demo_size)))
+                raise ValueError("the cod perception needs a demonstration maker to condition on")
+            c = self.model.config
+            clip = self.demonstration(f"blocks/{cubes[0]}/{cubes[1]}", list(cubes), c.demo_frames, c.demo_size)
+            clip = torch.from_numpy(np.asarray(clip)).permute(0, 3, 1, 2)[None].float() / 255
             with torch.inference_mode():
-                self._embedding = self.model.embed_demo(clip.permute(0, 3, 1, 2)[None].float() / 255)[0]
-        return self._embedding
+                self._embeddings[key] = self.model.embed_demo(clip)[0]
+        return self._embeddings[key]
 
     def boxes(self, image: np.ndarray, cubes) -> tuple[np.ndarray, list[str]]:
         """(object boxes (K, 4) in pixels, their classes): detections above MIN_SCORE that are not

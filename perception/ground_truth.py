@@ -6,7 +6,7 @@ from domains.blocksworld.tabletop import facts_from_positions
 
 
 class GroundTruth:
-    """`perceive(env)` -> facts, from `env.cube_positions()` and `env.held_cubes()`."""
+    """`ground_truth(env)` -> facts, from `env.cube_positions()` and `env.held_cubes()`."""
 
     name = "ground-truth"
 

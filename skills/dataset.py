@@ -38,8 +38,6 @@ FORMAT = "tamp-vcil-episodes/1"
 IMAGE_COMPRESSION = {"compression": "gzip", "compression_opts": 4}
 
 
-
-
 def parts_dir(out: Path) -> Path:
     return Path(str(out) + ".parts")
 

@@ -1,4 +1,5 @@
-"""One scripted pick-and-place episode: a scene that fits the command, the expert, the record.
+"""One pick-and-place episode: a scene that fits the command, a policy (default: the scripted
+expert) running the skill, the record.
 
 `run_episode` returns the arrays a dataset stores (observations, actions,
 simulator states, phases, ground-truth boxes) and the outcome by the thesis'

@@ -3,10 +3,18 @@ from __future__ import annotations
 
 import argparse
 import math
+from pathlib import Path
 
 
 class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
-    """Descriptions as written; every option's default shown after its help."""
+    """Descriptions as written; an option's default shown after its help, unless there is none to
+    show (None, a flag's False) or the help already says it."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if action.default in (None, False, argparse.SUPPRESS) or "default" in text or "required" in text:
+            return text
+        return super()._get_help_string(action)
 
 
 def positive(kind):
@@ -73,3 +81,26 @@ def apply_verbose(args) -> None:
         import skills.sim
 
         skills.sim.VERBOSE = True
+
+
+def add_plugin_arguments(p: argparse.ArgumentParser) -> None:
+    """--perception (from the registry) and --perception-model."""
+    from perception import PERCEPTION
+
+    p.add_argument("--perception", choices=list(PERCEPTION), default="ground-truth",
+                   help="how the scene's facts are perceived")
+    p.add_argument("--perception-model", type=Path, default=None, metavar="DIR",
+                   help="checkpoint of a learned perception (default: its shipped one)")
+
+
+def plugin_context(args, model: Path | None = None) -> dict:
+    """The context every plug-in is made with (see `perception/__init__.py`): the named
+    checkpoint, a demonstration maker (the scripted Panda on a fresh random scene), seed and
+    camera size."""
+    seed, camera_size = getattr(args, "seed", 0), getattr(args, "camera_size", 128)
+
+    def demonstration(variation, cubes, frames, size):
+        from skills.demonstrations import demonstrate
+        return demonstrate(variation, cubes, seed=seed + 1, frames=frames, size=size, camera_size=camera_size)
+
+    return {"model": model, "demonstration": demonstration, "seed": seed, "camera_size": camera_size}

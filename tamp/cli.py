@@ -12,6 +12,7 @@ Exit codes (mirroring Fast Downward's where it has one):
   35  missing, corrupt or incompatible model checkpoint
   36  missing, unreadable or foreign episode dataset
   40  plan-and-execute: the goal was not reached in the simulated scene
+ 130  interrupted (Ctrl-C)
 """
 from __future__ import annotations
 

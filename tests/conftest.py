@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-os.environ.setdefault("MUJOCO_GL", "egl")  # headless off-screen rendering for the simulation tests
+import skills.sim  # noqa: E402,F401  (sets MUJOCO_GL for headless rendering before mujoco loads)
 
 from domains import ROOT as DOMAINS
 

@@ -129,8 +129,8 @@ class LoggingPolicy:
 
 def test_a_new_perception_and_policy_are_one_registry_line_each(monkeypatch, capsys):
     made = {}
-    monkeypatch.setitem(PERCEPTION, "counting", lambda: made.setdefault("perception", CountingPerception()))
-    monkeypatch.setitem(POLICIES, "logging", lambda: made.setdefault("policy", LoggingPolicy()))
+    monkeypatch.setitem(PERCEPTION, "counting", lambda context: made.setdefault("perception", CountingPerception()))
+    monkeypatch.setitem(POLICIES, "logging", lambda context: made.setdefault("policy", LoggingPolicy()))
     assert main(["plan-and-execute", "--perception", "counting", "--skills", "logging",
                  "--camera-size", "48"]) == SUCCESS
     out = capsys.readouterr().out

@@ -14,7 +14,8 @@ from unified_planning.shortcuts import (BoolType, Equals, Fluent, InstantaneousA
                                         Problem, UserType, get_environment)
 
 from domains import BLOCKSWORLD_DOMAIN, DEFAULT_SCENE_PROBLEM  # noqa: E402
-from domains.blocksworld.generator import problem_pddl, random_state  # noqa: E402
+from domains.blocksworld.generator import random_state  # noqa: E402
+from domains.blocksworld.state import problem_pddl  # noqa: E402
 from planner.up_engine import TampPlanner  # noqa: E402
 
 OPTIMAL = {"search": "astar", "heuristic": "lmcut"}

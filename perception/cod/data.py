@@ -117,6 +117,9 @@ def cached(path: Path, cache: Path, settings: dict, progress=None) -> dict[str, 
                                     sort_keys=True).encode()).hexdigest()[:16]
     file = cache / f"{Path(path).stem}-{key}.npz"
     if file.exists():
+        if progress:
+            from skills.dataset import summary
+            progress(summary(path)["episodes"])
         with np.load(file, allow_pickle=False) as f:
             return {k: f[k] for k in f.files}
     arrays = render_dataset(path, progress=progress, **settings)
@@ -127,6 +130,20 @@ def cached(path: Path, cache: Path, settings: dict, progress=None) -> dict[str, 
     return arrays
 
 
+def check_datasets(paths: list[Path], env: str) -> int:
+    """Episodes in `paths` to render; DatasetError for a missing or foreign file or one of another env."""
+    from skills.dataset import summary
+    from skills.errors import DatasetError
+
+    episodes = 0
+    for path in paths:
+        info = summary(path)
+        if info["env_args"]["env"] != env:
+            raise DatasetError(f"{path}: a {info['env_args']['env']} dataset, not {env}")
+        episodes += info["episodes"]
+    return episodes
+
+
 def load(paths: list[Path], env: str, cache: Path, image_size: int, agent_frames: int, demo_frames: int,
          demo_size: int, progress=None) -> FrameSet:
     """The frames of all `paths` (agent and demonstrator datasets of `env`), episodes numbered globally.
@@ -135,20 +152,17 @@ def load(paths: list[Path], env: str, cache: Path, image_size: int, agent_frames
     episodes are among them."""
     from skills.errors import DatasetError
 
-    from skills.dataset import summary
-
     settings = dict(image_size=image_size, agent_frames=agent_frames, demo_frames=demo_frames, demo_size=demo_size)
-    for path in paths:  # before any rendering
-        found = summary(path)["env_args"]["env"]
-        if found != env:
-            raise DatasetError(f"{path}: a {found} dataset, not {env}")
+    check_datasets(paths, env)
     agent, demo = [], []
     for path in paths:
         arrays = cached(path, cache, settings, progress)
         (agent if str(arrays["robot"]) == AGENT_ROBOT else demo).append(arrays)
+    agent = [a for a in agent if "images" in a]
+    demo = [d for d in demo if "demos" in d]  # a dataset of failed demonstrations only adds none
     if not agent or not demo:
-        raise DatasetError(f"need {AGENT_ROBOT} (agent) and {DEMO_ROBOT} (demonstrator) datasets of {env}; "
-                           f"got {len(agent)} agent and {len(demo)} demonstrator datasets")
+        raise DatasetError(f"need {AGENT_ROBOT} (agent) episodes and successful {DEMO_ROBOT} (demonstrator) "
+                           f"episodes of {env}; got {len(agent)} and {len(demo)} datasets with any")
     offsets = np.cumsum([0] + [int(a["episode"].max()) + 1 for a in agent[:-1]])
     cat = lambda key, parts: np.concatenate([p[key] for p in parts])
     return FrameSet(cat("images", agent), cat("boxes", agent), cat("labels", agent),

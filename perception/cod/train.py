@@ -38,6 +38,14 @@ class CODTrainConfig:
     seed: int = 0
 
 
+def training_metadata(env: str, datasets, agent_frames_per_episode: int, frames: FrameSet, code_version: str) -> dict:
+    """What a COD checkpoint records about its data beside the hyper-parameters."""
+    return {"env": env, "code_version": code_version,
+            "data": {"datasets": [str(p) for p in datasets], "agent_frames_per_episode": agent_frames_per_episode,
+                     "agent_frames": len(frames), "agent_episodes": int(len(np.unique(frames.episode))),
+                     "demonstrations": int(len(frames.demos)), "variations": int(len(np.unique(frames.variation)))}}
+
+
 def split_episodes(frames: FrameSet, cfg: CODTrainConfig) -> tuple[np.ndarray, np.ndarray]:
     """(train, validation) frame indices: held-out variations, else a seeded fraction of episodes."""
     if cfg.holdout_variations:

@@ -1,7 +1,8 @@
 """Skill policies behind one interface, chosen by name.
 
-A policy is made once per run, ``make_policy(name, **options)``, and drives one
-pick-and-place skill at a time:
+A policy is made once per run, ``make_policy(name, context)`` (the run's
+context, as for perceptions: ``model``, ``demonstration``, ``seed``,
+``camera_size``), and drives one pick-and-place skill at a time:
 
 - ``policy.reset(env, command)`` starts a skill (a learned policy renders or
   embeds its demonstration here, once per skill);
@@ -20,10 +21,10 @@ from __future__ import annotations
 from typing import Callable
 
 
-def _scripted(**options):
+def _scripted(context):
     from skills.policy.scripted import ScriptedPolicy
 
-    return ScriptedPolicy(**options)
+    return ScriptedPolicy()
 
 
 POLICIES: dict[str, Callable] = {
@@ -31,8 +32,8 @@ POLICIES: dict[str, Callable] = {
 }
 
 
-def make_policy(name: str, **options):
-    """The policy `name`; KeyError for an unknown name."""
+def make_policy(name: str, context: dict | None = None):
+    """The policy `name` made with the run's `context`; KeyError for an unknown name."""
     if name not in POLICIES:
         raise KeyError(f"unknown policy '{name}' (choose from {', '.join(POLICIES)})")
-    return POLICIES[name](**options)
+    return POLICIES[name](context or {})

@@ -36,19 +36,27 @@ def preload_triton() -> None:
         import triton  # noqa: F401
 
 
-def env_class(env: str):
-    """The env class of `env` ("blocks" or "pick-place"); ValueError for another name.
-
-    Its module, and robosuite with it, is imported with robosuite's start-up prints (gym /
-    gymnasium) kept off stdout unless `VERBOSE`."""
+def load_robosuite() -> None:
+    """Import robosuite (with the env base class, which pulls in its wrappers) once, its start-up
+    prints (gym / gymnasium) kept off stdout unless `VERBOSE`. The env modules call this before
+    their own robosuite imports, so no import order lets the prints through."""
     import contextlib
     import io
+    import sys
 
+    if "robosuite.environments.manipulation.manipulation_env" in sys.modules:
+        return
+    with contextlib.nullcontext() if VERBOSE else contextlib.redirect_stdout(io.StringIO()):
+        import robosuite.environments.manipulation.manipulation_env  # noqa: F401
+        import robosuite.utils.camera_utils  # noqa: F401  (imports robosuite.wrappers, which prints)
+
+
+def env_class(env: str):
+    """The env class of `env` ("blocks" or "pick-place"); ValueError for another name."""
     if env not in ENVS:
         raise ValueError(f"unknown env {env!r}; choose from {', '.join(ENVS)}")
     module, name = ENVS[env]
-    with contextlib.nullcontext() if VERBOSE else contextlib.redirect_stdout(io.StringIO()):
-        return getattr(importlib.import_module(module), name)
+    return getattr(importlib.import_module(module), name)
 
 
 def make_env(env: str, **kwargs):

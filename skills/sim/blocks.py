@@ -7,7 +7,11 @@ physical scene. Commands: "pick cube X, place it on cube Y" or "... on free slot
 from __future__ import annotations
 
 import numpy as np
-from robosuite.models.objects import BoxObject
+
+from skills.sim import load_robosuite
+
+load_robosuite()
+from robosuite.models.objects import BoxObject  # noqa: E402
 
 from domains.blocksworld.state import Towers
 from domains.blocksworld.tabletop import (COLOURS, CUBE_HALF, SLOT_CENTERS, SLOT_NAMES, TABLE_TOP_Z, check_cubes,

@@ -6,7 +6,11 @@ slot in a random order, at a random spot inside its slot.
 from __future__ import annotations
 
 import numpy as np
-from robosuite.models.objects import BoxObject
+
+from skills.sim import load_robosuite
+
+load_robosuite()
+from robosuite.models.objects import BoxObject  # noqa: E402
 
 from domains.blocksworld.tabletop import COLOURS, TABLE_TOP_Z
 from skills.sim.objects import FixedPlace, add_static_box

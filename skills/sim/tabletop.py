@@ -8,11 +8,15 @@ images costs physics only.
 from __future__ import annotations
 
 import numpy as np
-import robosuite.macros as macros
-from robosuite.environments.manipulation.manipulation_env import ManipulationEnv
-from robosuite.models.arenas import TableArena
-from robosuite.models.tasks import ManipulationTask
-from robosuite.utils.camera_utils import get_real_depth_map
+
+from skills.sim import load_robosuite
+
+load_robosuite()
+import robosuite.macros as macros  # noqa: E402
+from robosuite.environments.manipulation.manipulation_env import ManipulationEnv  # noqa: E402
+from robosuite.models.arenas import TableArena  # noqa: E402
+from robosuite.models.tasks import ManipulationTask  # noqa: E402
+from robosuite.utils.camera_utils import get_real_depth_map  # noqa: E402
 
 from domains.blocksworld.tabletop import TABLE_TOP_Z
 from skills.sim import camera as cam

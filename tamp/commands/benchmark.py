@@ -48,7 +48,7 @@ def run(args) -> int:
     from planner.hgn.checkpoint import read_config
 
     if args.problems is None or args.out is None:
-        raise PlanningInputError("benchmark run needs --problems DIR and --out DIR")
+        raise PlanningInputError("tamp benchmark needs --problems DIR and --out DIR")
     if not (args.problems / "domain.pddl").exists():
         raise PlanningInputError("no domain.pddl in the problems folder", str(args.problems))
     try:

@@ -4,13 +4,11 @@ from __future__ import annotations
 import random
 from pathlib import Path
 
-from tamp.arguments import add_subcommand, add_verbose, apply_verbose, positive
+from tamp.arguments import add_plugin_arguments, add_subcommand, add_verbose, apply_verbose, plugin_context, positive
 from tamp.exitcodes import SUCCESS
 
 
 def add_parser(sub) -> None:
-    from perception import PERCEPTION
-
     p = add_subcommand(sub, "perceive", "a scene's facts from its camera image",
                        "Render a blocks scene (random from --seed, or a dataset episode's step), perceive its "
                        "BlocksWorld facts, print them and, with --goal, the PDDL problem; --image draws the boxes.")
@@ -20,8 +18,7 @@ def add_parser(sub) -> None:
     p.add_argument("--dataset", type=Path, default=None, help="take the scene from this dataset instead")
     p.add_argument("--episode", type=int, default=0, help="(--dataset) episode index")
     p.add_argument("--step", type=int, default=0, help="(--dataset) step of the episode")
-    p.add_argument("--perception", choices=list(PERCEPTION), default="cod", help="how the facts are perceived")
-    p.add_argument("--model", type=Path, default=Path("checkpoints/cod-blocks"), help="detector checkpoint (cod)")
+    add_plugin_arguments(p)
     p.add_argument("--goal", default=None, help="e.g. 'red on green, green on table': print the PDDL problem")
     p.add_argument("--image", type=Path, default=None, help="write the image with the boxes drawn (.png)")
     p.add_argument("--camera-size", type=positive(int), default=128, metavar="PX", help="square image size")
@@ -37,12 +34,7 @@ def run(args) -> int:
     apply_verbose(args)
     env = _scene(args)
     try:
-        options = {}
-        if args.perception == "cod":
-            from tamp.commands.plan_and_execute import _perception_options
-            args.cod_model = args.model
-            options = _perception_options(args)
-        perception = make_perception(args.perception, **options)
+        perception = make_perception(args.perception, plugin_context(args, args.perception_model))
         facts = perception(env)
         print("\n".join(sorted(facts)))
         if args.image:
@@ -92,7 +84,7 @@ def _scene(args):
 def _draw(env, perception, out: Path) -> None:
     import imageio.v2 as imageio
 
-    from skills.replay import draw_boxes
+    from skills.replay import draw_boxes, resize
 
     image = env.camera_image("front", depth=False)["rgb"]
     if hasattr(perception, "last_boxes"):
@@ -101,7 +93,7 @@ def _draw(env, perception, out: Path) -> None:
         boxes = env.ground_truth_boxes("front")[:len(env.cubes)]
         labels = ["no-target"] * len(env.cubes)
     scale = max(1, 384 // image.shape[0])
-    big = image.repeat(scale, 0).repeat(scale, 1)
+    big = resize(image, image.shape[0] * scale)
     out.parent.mkdir(parents=True, exist_ok=True)
     imageio.imwrite(out, draw_boxes(big, [[v * scale for v in b] for b in boxes], labels))
     print(f"wrote {out}")

@@ -3,30 +3,29 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import (add_heuristic_arguments, add_subcommand, add_verbose, apply_verbose, heuristic_options,
-                            positive)
+from tamp.arguments import (add_heuristic_arguments, add_plugin_arguments, add_subcommand, add_verbose,
+                            apply_verbose, heuristic_options, plugin_context, positive)
 from tamp.exitcodes import EXECUTION_FAILED, EXIT_OF_STATUS, SUCCESS
 
 
 def add_parser(sub) -> None:
     from domains import DEFAULT_SCENE_PROBLEM
-    from perception import PERCEPTION
+    from planner.search import ALGORITHMS
     from skills.policy import POLICIES
     from skills.sim import ROBOTS
 
     p = add_subcommand(sub, "plan-and-execute", "perceive, plan, execute skills, check, re-plan",
                        "Build a BlocksWorld problem's initial state as a simulated tabletop scene, then perceive, "
-                       "plan with A*, execute each pick-and-place skill, check its effects and re-plan from the "
+                       "plan, execute each pick-and-place skill, check its effects and re-plan from the "
                        "perceived state until the goal holds.")
     p.add_argument("--problem", type=Path, default=DEFAULT_SCENE_PROBLEM,
                    help="PDDL problem of the scene, cubes named by colour (the bundled default scene)")
+    p.add_argument("--search", choices=ALGORITHMS, default="astar", help="search algorithm")
+    p.add_argument("--weight", type=positive(float), default=2.0, help="weight of h in wastar")
     add_heuristic_arguments(p)
     p.add_argument("--time-limit", type=positive(float), default=60.0, metavar="S", help="seconds per plan")
     p.add_argument("--robot", choices=list(ROBOTS), default="ur5e", help="the arm that executes the skills")
-    p.add_argument("--perception", choices=list(PERCEPTION), default="ground-truth",
-                   help="how the scene's facts are perceived")
-    p.add_argument("--cod-model", type=Path, default=Path("checkpoints/cod-blocks"), metavar="DIR",
-                   help="detector checkpoint for --perception cod")
+    add_plugin_arguments(p)
     p.add_argument("--skills", choices=list(POLICIES), default="scripted", help="the policy that runs each skill")
     p.add_argument("--seed", type=int, default=0, help="seed of the simulation")
     p.add_argument("--plan-only", action="store_true", help="print the plan and its skills, do not simulate")
@@ -58,8 +57,8 @@ def _planner(args):
     from planner.search import search
 
     options = heuristic_options(args)
-    return lambda task: search(task, make_heuristic(args.heuristic, task, **options), "astar",
-                               time_limit=args.time_limit, heuristic_name=args.heuristic)
+    return lambda task: search(task, make_heuristic(args.heuristic, task, **options), args.search,
+                               weight=args.weight, time_limit=args.time_limit, heuristic_name=args.heuristic)
 
 
 def _execute(args, task, planner) -> int:
@@ -79,8 +78,8 @@ def _execute(args, task, planner) -> int:
         return result
 
     frames = [] if args.video else None
-    run = plan_and_execute(task, planner_printing, make_perception(args.perception, **_perception_options(args)),
-                           make_policy(args.skills),
+    run = plan_and_execute(task, planner_printing, make_perception(args.perception, plugin_context(args, args.perception_model)),
+                           make_policy(args.skills, plugin_context(args)),
                            robot=args.robot, seed=args.seed, frames=frames, camera_size=args.camera_size)
     if args.video:
         from skills.replay import write_video
@@ -93,14 +92,3 @@ def _execute(args, task, planner) -> int:
         return EXIT_OF_STATUS[run.plans[-1].status]
     return SUCCESS if run.goal_reached else EXECUTION_FAILED
 
-
-def _perception_options(args) -> dict:
-    """Options of the chosen perception: the detector's checkpoint and its demonstration for `cod`."""
-    if args.perception != "cod":
-        return {}
-    from skills.demonstrations import demonstrate
-
-    def demonstration(cubes, frames, size):  # the Panda moving the scene's first cube onto its second
-        return demonstrate(f"blocks/{cubes[0]}/{cubes[1]}", cubes, seed=args.seed + 1, frames=frames, size=size,
-                           camera_size=args.camera_size)
-    return {"model": args.cod_model, "demonstration": demonstration}

@@ -39,19 +39,16 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from perception.cod import data
     from perception.cod.config import CODConfig
-    from perception.cod.train import CODTrainConfig, train
+    from perception.cod.train import CODTrainConfig, train, training_metadata
     from planner.errors import PlanningInputError
     from tamp import __version__
     from tqdm import tqdm
 
     apply_verbose(args)
-    missing = [str(p) for p in args.data if not p.exists()]
-    if missing:
-        from skills.errors import DatasetError
-        raise DatasetError(f"{missing[0]}: no such dataset")
+    episodes = data.check_datasets(args.data, args.env)
     model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size)
     holdout = [v for v in args.holdout_variations.split(",") if v]
-    with tqdm(desc="render frames", unit="episode") as bar:
+    with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
         frames = data.load(args.data, args.env, args.cache, model_cfg.image_size, args.agent_frames,
                            model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update)
     unknown = sorted(set(holdout) - set(frames.variation))
@@ -60,9 +57,7 @@ def run(args) -> int:
     print(f"{len(frames)} agent frames of {len(set(frames.episode))} episodes, {len(frames.demos)} demonstrations, "
           f"{len(set(frames.variation))} variations")
     cfg = CODTrainConfig(epochs=args.epochs, lr=args.lr, holdout_variations=holdout, seed=args.seed)
-    metadata = {"env": args.env, "code_version": __version__,
-                "data": {"datasets": [str(p) for p in args.data], "agent_frames_per_episode": args.agent_frames,
-                         "agent_frames": len(frames), "demonstrations": len(frames.demos)}}
+    metadata = training_metadata(args.env, args.data, args.agent_frames, frames, __version__)
     summary = train(frames, model_cfg, cfg, args.out, metadata, resume=not args.no_resume)
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")

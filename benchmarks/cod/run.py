@@ -1,0 +1,120 @@
+"""COD benchmark: the thesis' Tables 2.1 / 2.3 layout for shipped detectors, scene-to-facts accuracy,
+and speed on this CPU; writes RESULTS/table.md and RESULTS/results.json.
+
+    python benchmarks/cod/run.py --model checkpoints/cod-blocks --env blocks --episodes 60 --scenes 200
+
+Detection metrics come from `tamp eval-cod`'s code on fresh rollouts (seeds unseen in training,
+each conditioned on a fresh Panda demonstration). Scene-to-facts: random 3-6-cube scenes of all 6
+colours, the facts read off the detector's boxes + depth must equal the simulator's exactly.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import random
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[2]
+THESIS = {  # Tables 2.1 (CTOD) and 2.3 (COD), single-task: precision, recall, IoU target, IoU place
+    "blocks": {"name": "Stack-Block", "ctod": (0.995, 1.00, 0.848, None), "cod": (0.979, 1.00, 0.787, 0.827)},
+    "pick-place": {"name": "Pick-Place", "ctod": (0.770, 1.00, 0.628, None), "cod": (0.667, 1.00, 0.374, 0.826)},
+}
+
+
+def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
+    """Exact-state rate of the `cod` perception on random settled blocks scenes."""
+    from domains.blocksworld.tabletop import COLOURS, MAX_CUBES, MIN_CUBES
+    from perception import make_perception
+    from perception.ground_truth import ground_truth_facts
+    from skills.demonstrations import demonstrate
+    from skills.sim import make_env
+
+    rng = random.Random(seed)
+    exact, seconds, failures = 0, 0.0, []
+    for i in range(scenes):
+        cubes = rng.sample(list(COLOURS), rng.randint(MIN_CUBES, MAX_CUBES))
+        env = make_env("blocks", cubes=cubes, seed=seed * 7919 + i)
+        env.reset()
+        for _ in range(15):
+            env.step(np.r_[np.zeros(6), -1.0])
+        perception = make_perception("cod", {"model": model_dir, "demonstration": lambda v, c, f, s: demonstrate(
+            v, c, seed=seed * 7919 + i + 1, frames=f, size=s)})
+        perception.embedding(cubes)
+        start = time.perf_counter()
+        facts = perception(env)
+        seconds += time.perf_counter() - start
+        truth = ground_truth_facts(env)
+        exact += facts == truth
+        if facts != truth and len(failures) < 5:
+            failures.append({"scene": env.scene, "missing": sorted(truth - facts), "extra": sorted(facts - truth)})
+        env.close()
+    return {"scenes": scenes, "exact": exact, "rate": exact / scenes, "ms_per_scene": 1000 * seconds / scenes,
+            "failures": failures}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--model", type=Path, default=REPO / "checkpoints" / "cod-blocks")
+    ap.add_argument("--env", default="blocks", choices=list(THESIS))
+    ap.add_argument("--episodes", type=int, default=60)
+    ap.add_argument("--scenes", type=int, default=200, help="(blocks) scene-to-facts scenes; 0 to skip")
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
+    args = ap.parse_args()
+    import torch
+
+    from perception.cod.checkpoint import load_detector
+    from perception.cod.evaluate import evaluate
+
+    model, config = load_detector(args.model, args.env)
+    params = sum(p.numel() for p in model.parameters())
+    detection = evaluate(model, args.env, args.episodes, args.seed)
+    scenes = scene_accuracy(args.model, args.scenes, args.seed) if args.env == "blocks" and args.scenes else None
+    training = config.get("training", {})
+    result = {"model": str(args.model), "env": args.env, "variant": config["model"]["variant"],
+              "parameters": params, "detection": detection, "scene_to_facts": scenes, "training": training}
+    args.out.mkdir(parents=True, exist_ok=True)
+    name = f"{args.model.name}"
+    (args.out / f"{name}.json").write_text(json.dumps(result, indent=1) + "\n")
+    thesis = THESIS[args.env]
+    ours = (detection["target"]["precision@0.5"], detection["target"]["recall@0.5"], detection["target"]["iou_avg"],
+            detection.get("target-place", {}).get("iou_avg"))
+    fmt = lambda v: "-" if v is None else f"{v:.3f}"
+    lines = [f"# COD benchmark: {args.model.name} on {args.env}", "",
+             f"Command: `python benchmarks/cod/run.py {' '.join(sys.argv[1:])}`  ",
+             f"Machine: {platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__} "
+             f"({torch.get_num_threads()} threads), CPU only.  ",
+             f"Model: `{args.model}`, {config['model']['variant']}, {params / 1e6:.2f}M parameters, "
+             f"{config['model']['image_size']} px agent image, {config['model']['demo_frames']} x "
+             f"{config['model']['demo_size']} px demonstration frames.  ",
+             f"Evaluation: {detection['episodes']} fresh episodes (seed {args.seed}), {detection['frames']} frames; "
+             "top-scoring box per class counts (thesis protocol).", "",
+             f"| | Precision@0.5 | Recall@0.5 | IoU avg (target) | IoU avg (target-place) |",
+             "|---|---|---|---|---|",
+             f"| this model | {' | '.join(fmt(v) for v in ours)} |",
+             f"| thesis, {thesis['name']} ({'Table 2.1' if config['model']['variant'] == 'ctod' else 'Table 2.3'}) | "
+             f"{' | '.join(fmt(v) for v in thesis[config['model']['variant']])} |", "",
+             "False positives by phase (target / target-place): "
+             + ", ".join(f"{k}: reaching {detection[k]['false_positives_reaching']}, placing "
+                         f"{detection[k]['false_positives_placing']}" for k in ("target", "target-place") if k in detection),
+             "", "| speed on this CPU | value |", "|---|---|",
+             f"| detector inference, ms per frame | {detection['ms_per_frame']:.1f} |",
+             f"| demonstration embedding, ms (once per command) | {detection['ms_per_demo_embedding']:.1f} |"]
+    if training:
+        lines += [f"| training frames per second | {training.get('frames_per_second', 0):.1f} |",
+                  f"| epochs (best) / training frames | {training.get('epochs_trained')} / {training.get('train_frames')} |"]
+    if scenes:
+        lines += ["", f"Scene to facts (`--perception cod`): exact state on {scenes['exact']} / {scenes['scenes']} "
+                  f"random 3-6-cube scenes ({100 * scenes['rate']:.1f}%), {scenes['ms_per_scene']:.0f} ms per scene."]
+    (args.out / f"{name}.md").write_text("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
