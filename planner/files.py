@@ -21,9 +21,16 @@ def atomic_path(path: str | Path):
     tmp = temporary_sibling(path)
     try:
         yield tmp
+        os.chmod(tmp, 0o666 & ~_umask())  # as a plain open() would (some writers create files 0600)
         os.replace(tmp, path)
     finally:
         tmp.unlink(missing_ok=True)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def write_atomic(path: str | Path, data: str | bytes, keep_identical: bool = False) -> None:

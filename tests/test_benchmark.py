@@ -62,7 +62,7 @@ def test_a_timeout_is_recorded_with_partial_statistics(tmp_path):
     d.mkdir()
     shutil.copy(ref / "domain.pddl", d)
     shutil.copy(ref / "bw-12-00.pddl", d)
-    [r] = run_benchmark(d, parse_configurations("hmax"), tmp_path / "r", time_limit=1, progress=False)
+    [r] = run_benchmark(d, parse_configurations("hmax"), tmp_path / "r", time_limit=4, progress=False)  # > start-up, loaded or not
     assert r["status"] == "timeout" and not r["solved"] and r["expanded"] > 0
 
 

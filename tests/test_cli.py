@@ -171,3 +171,13 @@ def test_benchmark_report_is_a_nested_subcommand(capsys, tmp_path):
 def test_collect_info_is_a_nested_subcommand(capsys, tmp_path):
     code, _, err = run(capsys, "collect", "info", tmp_path / "missing.hdf5")
     assert code == exitcodes.BAD_DATASET and err.count("\n") == 1
+
+
+def test_checkpoint_files_are_written_with_the_same_permissions(tmp_path):
+    """model.safetensors (written by safetensors) and config.json (by Python) get one mode."""
+    import torch
+
+    from planner.checkpoints import write_checkpoint
+    write_checkpoint(tmp_path / "m", torch.nn.Linear(2, 2), {"format": "x"})
+    modes = {p.name: p.stat().st_mode & 0o777 for p in (tmp_path / "m").iterdir()}
+    assert modes["model.safetensors"] == modes["config.json"]
