@@ -150,3 +150,18 @@ def test_variations_and_their_selection():
     with pytest.raises(ValueError, match="unknown variation"):
         select_variations("pick-place", "17")
     assert Command("blocks", "red", "slot3").variation == "blocks/red/slot"
+
+
+def test_an_env_renders_the_same_after_another_env_has_rendered_and_closed():
+    """robosuite renders into whichever GL context is current; each env makes its own current
+    (a demonstrator env made for a demonstration clip must not spoil the agent env's images)."""
+    agent = make_env("blocks", cubes=["red", "green", "blue"], seed=0, camera_size=48)
+    agent.reset()
+    before = agent.camera_image("front")
+    demonstrator = make_env("blocks", robot="panda", cubes=["red", "green", "blue"], seed=1, camera_size=64)
+    demonstrator.reset()
+    demonstrator.camera_image("front")
+    demonstrator.close()
+    after = agent.camera_image("front")
+    assert np.array_equal(before["rgb"], after["rgb"]) and np.array_equal(before["depth"], after["depth"])
+    agent.close()

@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
 import os
 import platform
 import random
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +37,9 @@ def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
     from skills.demonstrations import demonstrate
     from skills.sim import make_env
 
+    import torch
+
+    torch.set_num_threads(1)
     rng = random.Random(seed)
     exact, seconds, failures = 0, 0.0, []
     for i in range(scenes):
@@ -74,8 +79,13 @@ def main() -> None:
 
     model, config = load_detector(args.model, args.env)
     params = sum(p.numel() for p in model.parameters())
-    detection = evaluate(model, args.env, args.episodes, args.seed)
-    scenes = scene_accuracy(args.model, args.scenes, args.seed) if args.env == "blocks" and args.scenes else None
+    scenes = None
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as pool:  # the other core
+        pending = pool.submit(scene_accuracy, args.model, args.scenes, args.seed) \
+            if args.env == "blocks" and args.scenes else None
+        torch.set_num_threads(1)
+        detection = evaluate(model, args.env, args.episodes, args.seed)
+        scenes = pending.result() if pending else None
     training = config.get("training", {})
     result = {"model": str(args.model), "env": args.env, "variant": config["model"]["variant"],
               "parameters": params, "detection": detection, "scene_to_facts": scenes, "training": training}

@@ -33,6 +33,7 @@ class CODTrainConfig:
     lr: float = 1e-3
     weight_decay: float = 1e-4
     warmup_steps: int = 100
+    command_batch: int = 28  # extra demonstrations per step for the auxiliary command loss only
     val_fraction: float = 0.1
     holdout_variations: list[str] = field(default_factory=list)
     seed: int = 0
@@ -96,14 +97,20 @@ def command_parts(variation: str) -> tuple[str, str]:
     return pick, place
 
 
-def step_loss(model: ConditionedDetector, frames: FrameSet, groups) -> torch.Tensor:
-    """Detection losses of a batch of groups, plus the auxiliary command loss of its demonstrations."""
+def step_loss(model: ConditionedDetector, frames: FrameSet, groups, extra_demos=()) -> torch.Tensor:
+    """Detection losses of a batch of groups, plus the auxiliary command loss of its demonstrations
+    and of `extra_demos` (more demonstration indices: embedding a clip is cheap next to detecting,
+    and the video encoder learns what a command is from many more clips than the detector sees)."""
     c = model.config
     images, demos, counts, targets = batch_tensors(frames, groups, len(c.classes))
     embedding = model.embed_demo(demos)
     loss = sum(model(images, embedding.repeat_interleave(counts, dim=0), targets).values())
     if c.picks:
-        parts = [command_parts(frames.demo_variation[d]) for d, _ in groups]
+        ids = [d for d, _ in groups] + list(extra_demos)
+        if len(extra_demos):
+            extra = torch.from_numpy(frames.demos[list(extra_demos)]).permute(0, 1, 4, 2, 3).float() / 255
+            embedding = torch.cat([embedding, model.embed_demo(extra)])
+        parts = [command_parts(frames.demo_variation[d]) for d in ids]
         picks = torch.tensor([c.picks.index(p) for p, _ in parts])
         places = torch.tensor([c.places.index(q) for _, q in parts])
         loss = loss + model.command_loss(embedding, picks, places)
@@ -135,6 +142,7 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
                             places=tuple(sorted({q for _, q in parts})))
     model = ConditionedDetector(model_cfg)
     train_idx, val_idx = split_episodes(frames, cfg)
+    train_demos = np.flatnonzero(~np.isin(frames.demo_variation, cfg.holdout_variations))
     batches = math.ceil(len(make_groups(frames, train_idx, cfg.frames_per_demo, np.random.default_rng(0)))
                         / cfg.demos_per_batch)
     total_steps = max(1, batches * cfg.epochs)
@@ -148,13 +156,15 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
     for epoch in range(info["epoch"], cfg.epochs):
         model.train()
         torch.manual_seed(cfg.seed * 100_003 + epoch)  # the heads' box sampling: the same after a resume
-        groups = make_groups(frames, train_idx, cfg.frames_per_demo, np.random.default_rng([cfg.seed, epoch]))
+        rng = np.random.default_rng([cfg.seed, epoch])
+        groups = make_groups(frames, train_idx, cfg.frames_per_demo, rng)
         start, total, seen = time.perf_counter(), 0.0, 0
         bar = tqdm(range(0, len(groups), cfg.demos_per_batch), desc=f"train-cod epoch {epoch + 1}/{cfg.epochs}",
                    unit="batch", disable=not progress)
         for i in bar:
             chunk = groups[i:i + cfg.demos_per_batch]
-            loss = step_loss(model, frames, chunk)
+            extra = rng.choice(train_demos, min(cfg.command_batch, len(train_demos)), replace=False)
+            loss = step_loss(model, frames, chunk, extra)
             opt.zero_grad()
             loss.backward()
             opt.step()

@@ -169,6 +169,9 @@ class TabletopEnv(ManipulationEnv):
         With `segmentation`, also `segmentation` (H, W) int32: the MuJoCo geom id per pixel, -1 for none.
         """
         size = self.camera_size
+        context = getattr(self.sim, "_render_context_offscreen", None)
+        if context is not None:  # robosuite renders into whichever GL context is current: make it ours
+            context.gl_ctx.make_current()  # (another env, e.g. a demonstrator's, may have rendered since)
         rgb, z = self.sim.render(width=size, height=size, camera_name=name, depth=True)
         flip = macros.IMAGE_CONVENTION == "opengl"
         out = {"rgb": np.ascontiguousarray(rgb[::-1] if flip else rgb)}
