@@ -1,10 +1,10 @@
 """The `cod` perception: the scene's facts from the Conditioned Object Detector's boxes.
 
-The detector is conditioned on a demonstration clip, made once per set of cubes by
-`demonstration(variation, cubes, frames, size)`: the scripted Panda moving the scene's first cube
-onto its second: every cube then gets a target,
-no-target or target-place box. The boxes (all but the no-target-place slots) go with the depth
-image and the camera model through `perception.scene_state` to 3-D centres and facts.
+The detector is conditioned on a demonstration clip, made once per set of cubes by the run's
+`demonstration(variation, cubes, frames, size)` (the scripted Panda moving the scene's first cube
+onto its second), so every cube gets a target, no-target or target-place box. The boxes (all but
+the no-target-place slots) go with the depth image and the camera model through
+`perception.scene_state` to 3-D centres and facts.
 """
 from __future__ import annotations
 

@@ -30,27 +30,37 @@ THESIS = {  # Tables 2.1 (CTOD) and 2.3 (COD), single-task: precision, recall, I
 
 
 def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
-    """Exact-state rate of the `cod` perception on random settled blocks scenes."""
+    """Exact-state rate of the `cod` perception on random settled blocks scenes: a random 3-6 subset
+    of the 6 colours each, one env and one demonstration per subset (made once, reused)."""
+    import mujoco
+    import torch
+
     from domains.blocksworld.tabletop import COLOURS, MAX_CUBES, MIN_CUBES
     from perception import make_perception
     from perception.ground_truth import ground_truth_facts
     from skills.demonstrations import demonstrate
     from skills.sim import make_env
 
-    import torch
-
     torch.set_num_threads(1)
     rng = random.Random(seed)
-    exact, seconds, failures = 0, 0.0, []
+    perception = make_perception("cod", {"model": model_dir, "demonstration": lambda v, c, f, s: demonstrate(
+        v, c, seed=seed + len(c), frames=f, size=s)})
+    envs: dict[tuple, object] = {}
+    exact, seconds, failures, sim_errors = 0, 0.0, [], 0
     for i in range(scenes):
-        cubes = rng.sample(list(COLOURS), rng.randint(MIN_CUBES, MAX_CUBES))
-        env = make_env("blocks", cubes=cubes, seed=seed * 7919 + i)
-        env.reset()
-        for _ in range(15):
-            env.step(np.r_[np.zeros(6), -1.0])
-        perception = make_perception("cod", {"model": model_dir, "demonstration": lambda v, c, f, s: demonstrate(
-            v, c, seed=seed * 7919 + i + 1, frames=f, size=s)})
-        perception.embedding(cubes)
+        cubes = tuple(sorted(rng.sample(list(COLOURS), rng.randint(MIN_CUBES, MAX_CUBES))))
+        if cubes not in envs:
+            envs[cubes] = make_env("blocks", cubes=list(cubes), seed=seed * 7919 + i)
+        env = envs[cubes]
+        while True:
+            try:
+                env.reset()
+                for _ in range(15):
+                    env.step(np.r_[np.zeros(6), -1.0])
+                break
+            except mujoco.FatalError:  # MuJoCo 3.9's box-box contact overflow: draw the scene again
+                sim_errors += 1
+        perception.embedding(cubes)  # the demonstration is made once per cube set, not timed
         start = time.perf_counter()
         facts = perception(env)
         seconds += time.perf_counter() - start
@@ -58,9 +68,10 @@ def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
         exact += facts == truth
         if facts != truth and len(failures) < 5:
             failures.append({"scene": env.scene, "missing": sorted(truth - facts), "extra": sorted(facts - truth)})
+    for env in envs.values():
         env.close()
     return {"scenes": scenes, "exact": exact, "rate": exact / scenes, "ms_per_scene": 1000 * seconds / scenes,
-            "failures": failures}
+            "failures": failures, "sim_errors": sim_errors, "cube_sets": len(envs)}
 
 
 def main() -> None:
@@ -85,6 +96,8 @@ def main() -> None:
             if args.env == "blocks" and args.scenes else None
         torch.set_num_threads(1)
         detection = evaluate(model, args.env, args.episodes, args.seed)
+        args.out.mkdir(parents=True, exist_ok=True)
+        (args.out / f"{args.model.name}-detection.json").write_text(json.dumps(detection, indent=1) + "\n")
         scenes = pending.result() if pending else None
     training = config.get("training", {})
     result = {"model": str(args.model), "env": args.env, "variant": config["model"]["variant"],
