@@ -49,7 +49,10 @@ def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
     exact, seconds, failures, sim_errors = 0, 0.0, [], 0
     for i in range(scenes):
         cubes = tuple(sorted(rng.sample(list(COLOURS), rng.randint(MIN_CUBES, MAX_CUBES))))
-        if cubes not in envs:
+        if cubes not in envs:  # one env at a time: each holds a renderer (hundreds of MB)
+            for old in envs.values():
+                old.close()
+            envs.clear()
             envs[cubes] = make_env("blocks", cubes=list(cubes), seed=seed * 7919 + i)
         env = envs[cubes]
         while True:
@@ -71,7 +74,7 @@ def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
     for env in envs.values():
         env.close()
     return {"scenes": scenes, "exact": exact, "rate": exact / scenes, "ms_per_scene": 1000 * seconds / scenes,
-            "failures": failures, "sim_errors": sim_errors, "cube_sets": len(envs)}
+            "failures": failures, "sim_errors": sim_errors, "cube_sets": len(perception._embeddings)}
 
 
 def main() -> None:

@@ -104,7 +104,10 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
         for i in range(episodes):
             cubes = tuple(_cube_set(rng)) if env_name == "blocks" else ()
             key = cubes or (env_name,)
-            if key not in envs:
+            if key not in envs:  # one env at a time: each holds a renderer (hundreds of MB)
+                for old in envs.values():
+                    old.close()
+                envs.clear()
                 extra = {"cubes": list(cubes)} if cubes else {}
                 envs[key] = make_env(env_name, robot=AGENT_ROBOT, camera_size=c.image_size, **extra)
             env = envs[key]
