@@ -92,9 +92,8 @@ def execute_command(env, command: Command, policy=None, record: dict | None = No
     monitor = EpisodeMonitor(env, command)
     steps = 0
     while not policy.done and steps < max_steps:
-        if record is not None:
-            _record_step(env, record, render, depth)
-        action, phase = policy.act(observe(env, policy.cameras))
+        rendered = _record_step(env, record, render, depth) if record is not None else {}
+        action, phase = policy.act(observe(env, policy.cameras, rendered))
         if record is not None:
             _append(record, "actions", action)
             _append(record, "phases", phase)
@@ -108,27 +107,33 @@ def execute_command(env, command: Command, policy=None, record: dict | None = No
     return monitor.finish()
 
 
-def observe(env, cameras=()) -> dict[str, np.ndarray]:
-    """What a policy sees now: proprioception and the RGB image of each camera in `cameras`."""
+def observe(env, cameras=(), rendered: dict | None = None) -> dict[str, np.ndarray]:
+    """What a policy sees now: proprioception and the RGB image of each camera in `cameras`
+    (taken from `rendered`, camera -> image, when this step's image was rendered already)."""
     observation = env.proprioception()
     for camera in cameras:
-        observation[f"{camera}_image"] = env.camera_image(camera, depth=False)["rgb"]
+        image = (rendered or {}).get(camera)
+        observation[f"{camera}_image"] = image if image is not None else env.camera_image(camera, depth=False)["rgb"]
     return observation
 
 
-def _record_step(env, record: dict, render: bool, depth: bool) -> None:
+def _record_step(env, record: dict, render: bool, depth: bool) -> dict[str, np.ndarray]:
+    """Append this step to `record`; returns the RGB image rendered per camera (empty without `render`)."""
     env.sim.forward()  # positions after mj_step lag qpos by one substep; record the state's own
     _append(record, "states", env.flat_state())
     for key, value in env.proprioception().items():
         _append(record, f"obs/{key}", value)
+    images = {}
     if render:
         for camera in env.camera_names:
             frame = env.camera_image(camera, depth=depth)
+            images[camera] = frame["rgb"]
             _append(record, f"obs/{camera}_image", frame["rgb"])
             if depth:
                 _append(record, f"obs/{camera}_depth", frame["depth"])
             _append(record, f"boxes/{camera}", env.ground_truth_boxes(camera))
             _append(record, f"obs/{camera}_extrinsics", env.camera_model(camera)[1].astype(np.float32))
+    return images
 
 
 def run_episode_retrying(env, variation: str, seed: int, attempts: int = 3, **kwargs) -> tuple[Episode, int, int]:

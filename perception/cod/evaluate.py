@@ -21,14 +21,6 @@ from perception.cod.config import COD_CLASSES
 SCORED = ("target", "target-place")
 
 
-def box_iou(a, b) -> float:
-    ix = max(0.0, min(a[2], b[2]) - max(a[0], b[0]))
-    iy = max(0.0, min(a[3], b[3]) - max(a[1], b[1]))
-    inter = ix * iy
-    union = (a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter
-    return inter / union if union > 0 else 0.0
-
-
 @dataclass
 class ClassScore:
     tp: int = 0
@@ -43,6 +35,8 @@ class ClassScore:
         if predicted is None:
             self.fn += 1
             return
+        from skills.sim.camera import box_iou
+
         iou = box_iou(predicted, truth)
         self.ious.append(iou)
         if iou >= 0.5:
@@ -98,19 +92,16 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
     c = model.config
     rng = random.Random(seed)
     scores = {name: ClassScore() for name in SCORED if name in c.classes}
-    envs: dict[tuple, object] = {}
+    env, env_key = None, None
     detect_s, embed_s, frames = 0.0, 0.0, 0
     try:
         for i in range(episodes):
             cubes = tuple(_cube_set(rng)) if env_name == "blocks" else ()
-            key = cubes or (env_name,)
-            if key not in envs:  # one env at a time: each holds a renderer (hundreds of MB)
-                for old in envs.values():
-                    old.close()
-                envs.clear()
+            if env_key != (cubes or env_name):  # one env at a time: each holds a renderer (hundreds of MB)
+                if env is not None:
+                    env.close()
                 extra = {"cubes": list(cubes)} if cubes else {}
-                envs[key] = make_env(env_name, robot=AGENT_ROBOT, camera_size=c.image_size, **extra)
-            env = envs[key]
+                env, env_key = make_env(env_name, robot=AGENT_ROBOT, camera_size=c.image_size, **extra), cubes or env_name
             variation = rng.choice(variations(env_name, cubes) if cubes else variations(env_name))
             episode_seed = 10_000_019 * (seed + 1) + i
             episode, _, _ = run_episode_retrying(env, variation, episode_seed, render=False)
@@ -129,7 +120,7 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
             if progress:
                 progress(1)
     finally:
-        for env in envs.values():
+        if env is not None:
             env.close()
     result = {name: s.summary() for name, s in scores.items()}
     result.update(ms_per_frame=1000 * detect_s / max(frames, 1), ms_per_demo_embedding=1000 * embed_s / max(episodes, 1),
