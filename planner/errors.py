@@ -21,3 +21,7 @@ class UnsupportedFeatureError(PlanningInputError):
 
 class CheckpointError(PlanningInputError):
     """A missing, corrupt or incompatible checkpoint (or training state)."""
+
+
+class PlanningWarning(UserWarning):
+    """Well-formed input that is almost certainly not what was meant (the CLI prints one line)."""

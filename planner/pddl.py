@@ -9,6 +9,7 @@ on fluents become complementary ``(not-p ...)`` facts.
 from __future__ import annotations
 
 import functools
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -23,7 +24,8 @@ from pddl.parser.domain import DomainParser
 from pddl.parser.problem import ProblemParser
 from pddl.requirements import Requirements
 
-from planner.errors import PlanningInputError, UnsupportedFeatureError
+from planner.errors import PlanningInputError, PlanningWarning, UnsupportedFeatureError
+from planner.pddl_check import check_domain, check_problem
 from planner.task import Task
 
 SUPPORTED_REQUIREMENTS = {Requirements.STRIPS, Requirements.TYPING, Requirements.NEG_PRECONDITION,
@@ -56,7 +58,8 @@ def _parser(kind: str):
 
 
 def _parse(path: str | Path, kind: str):
-    """Parse a file; returns (model, declared requirements as written)."""
+    """Parse a file; returns (model, whether :numeric-fluents is declared as written, the
+    lower-cased text)."""
     path = Path(path)
     try:
         text = path.read_text()
@@ -67,7 +70,9 @@ def _parse(path: str | Path, kind: str):
     if kind == "domain":
         text = _allow_cost_functions(text)
     try:
-        return _parser(kind)(text), declared
+        return _parser(kind)(text), declared, text
+    except RecursionError:
+        raise PlanningInputError(f"{kind} nested too deeply to parse", str(path)) from None
     except lark.exceptions.UnexpectedInput as e:
         raise PlanningInputError(_describe_syntax_error(e, kind), str(path), e.line, e.column) from None
     except lark.exceptions.VisitError as e:
@@ -114,17 +119,25 @@ def load_task(domain_file: str | Path, problem_file: str | Path) -> Task:
     line) or UnsupportedFeatureError (a requirement or construct outside STRIPS
     with typing, negative preconditions, equality and action costs).
     """
-    domain, numeric_declared = _parse(domain_file, "domain")
+    domain, numeric_declared, domain_text = _parse(domain_file, "domain")
     reqs = set(domain.requirements)
     if not numeric_declared:
         reqs.discard(Requirements.NUMERIC_FLUENTS)  # implied for the parser by _allow_cost_functions
     _check_requirements(reqs, domain_file)
-    problem, _ = _parse(problem_file, "problem")
+    problem, _, problem_text = _parse(problem_file, "problem")
     _check_requirements(set(problem.requirements) - reqs, problem_file)
     if problem.domain_name != domain.name:
         raise PlanningInputError(f"problem is for domain '{problem.domain_name}', "
                                  f"not '{domain.name}'", str(problem_file))
-    return ground(domain, problem, str(domain_file), str(problem_file))
+    try:
+        check_domain(domain, domain_text, str(domain_file))
+    except RecursionError:
+        raise PlanningInputError("a formula is nested too deeply", str(domain_file)) from None
+    try:
+        check_problem(domain, problem, problem_text, str(problem_file))
+        return ground(domain, problem, str(domain_file), str(problem_file))
+    except RecursionError:
+        raise PlanningInputError("a formula is nested too deeply", str(problem_file)) from None
 
 
 def _check_requirements(reqs, file) -> None:
@@ -304,6 +317,17 @@ class _Grounder:
                 return
         yield from extend(0, {})
 
+    def warn_if_untypable(self) -> None:
+        """A PlanningWarning when no action can take any objects by type alone (e.g. untyped
+        objects against a typed domain), which grounds zero operators."""
+        def typable(schema):
+            return all(any(self.objects.get(t) for t in types) for _, types in schema.params)
+
+        if self.schemas and not any(typable(s) for s in self.schemas):
+            wanted = sorted({t for s in self.schemas for _, types in s.params for t in types})
+            warnings.warn(PlanningWarning(f"{self.problem_file}: no action is applicable to any object: no "
+                                          f"object has the type(s) {', '.join(wanted)} its parameters take"))
+
     def reachable_operators(self) -> dict[tuple, dict]:
         """Fixpoint of relaxed reachability: (schema name, args) -> substitution."""
         reached = set(self.atoms)
@@ -346,6 +370,7 @@ class _Grounder:
         return int(total)
 
     def build(self, name: str) -> Task:
+        self.warn_if_untypable()
         ops = self.reachable_operators()
         static_index = self.by_predicate(a for a in self.atoms if a[0] not in self.fluent_preds)
         negated = set()  # fluent atoms that appear negated in a precondition or the goal

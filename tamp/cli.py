@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 
-from planner.errors import PlanningInputError, UnsupportedFeatureError
+from planner.errors import PlanningInputError, PlanningWarning, UnsupportedFeatureError
 from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT, INTERRUPTED, UNSUPPORTED
 
 
@@ -43,10 +44,25 @@ def error_kinds() -> list[tuple[type, str, int]]:
             (UnsupportedFeatureError, "unsupported", UNSUPPORTED), (PlanningInputError, "error", BAD_INPUT)]
 
 
+def show_warnings(command: str) -> None:
+    """Print each PlanningWarning as one line on stderr (every time it is raised)."""
+    default = warnings.showwarning
+
+    def show(message, category, *rest, **kw):
+        if issubclass(category, PlanningWarning):
+            print(f"tamp {command}: warning: {message}", file=sys.stderr)
+        else:
+            default(message, category, *rest, **kw)
+
+    warnings.simplefilter("always", PlanningWarning)
+    warnings.showwarning = show
+
+
 def main(argv=None) -> int:
     """Parse, run the subcommand, and turn a bad-input exception into one line and its exit code."""
     args = build_parser().parse_args(argv)
     kinds = error_kinds()
+    show_warnings(args.command)
     try:
         code = args.run(args)
     except tuple(k for k, _, _ in kinds) as e:

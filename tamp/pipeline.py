@@ -43,13 +43,20 @@ class PipelineResult:
     reason: str = ""
 
 
-def scene_from_task(task: Task) -> tuple[list[list[str]], list[str]]:
+def scene_from_task(task: Task, where: str | None = None) -> tuple[list[list[str]], list[str]]:
     """(towers bottom to top, cube names) of a BlocksWorld task's initial state; PlanningInputError if
-    the state is not a tabletop scene (hand not empty, cubes not named by colour, > 6 cubes or towers)."""
+    the state is not a tabletop scene (hand not empty, cubes not named by colour, > 6 cubes or towers)
+    or the goal names a cube that is not in it (the error names `where`, default the task's name)."""
+    where = where or task.name
     try:
-        return scene_towers(task.facts[i] for i in task.init)
+        towers, cubes = scene_towers(task.facts[i] for i in task.init)
     except ValueError as e:
-        raise PlanningInputError(f"not a tabletop scene: {e}", task.name)
+        raise PlanningInputError(f"not a tabletop scene: {e}", where)
+    for fact in (task.facts[i] for i in task.goal):
+        missing = [a for a in fact.strip("()").split()[1:] if a not in cubes]
+        if missing:
+            raise PlanningInputError(f"the goal fact {fact} names {missing[0]}, which is not in the scene", where)
+    return towers, cubes
 
 
 def skill_commands(plan: list[str]) -> list[tuple[Command, set[str]]]:

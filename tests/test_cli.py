@@ -1,5 +1,6 @@
 """`tamp` command line: JSON output, FD-style text, exit codes, plan files, one-line errors."""
 import json
+from pathlib import Path
 
 import pytest
 
@@ -181,3 +182,44 @@ def test_checkpoint_files_are_written_with_the_same_permissions(tmp_path):
     write_checkpoint(tmp_path / "m", torch.nn.Linear(2, 2), {"format": "x"})
     modes = {p.name: p.stat().st_mode & 0o777 for p in (tmp_path / "m").iterdir()}
     assert modes["model.safetensors"] == modes["config.json"]
+
+
+BAD = Path(__file__).parent / "data" / "bad"
+BLOCKS_DOMAIN = Path(__file__).parent.parent / "domains" / "blocksworld" / "domain.pddl"
+
+
+@pytest.mark.parametrize("domain, problem, where, message", [
+    ("domain-undeclared-predicate.pddl", "problem.pddl", ":8:35", "undeclared predicate 'on-floor' in action 'pick-up'"),
+    ("domain-duplicate-action.pddl", "problem.pddl", ":10:3", "action 'pick-up' is defined twice"),
+    (None, "goal-undeclared-object.pddl", ":5:30", "undeclared object 'd' in the goal"),
+    (None, "goal-wrong-arity.pddl", ":5:24", "predicate 'on' takes 2 argument(s), 3 given in goal"),
+    (None, "objects-undeclared-type.pddl", ":3:19", "undeclared type 'brick' of object 'a'"),
+])
+def test_malformed_input_is_one_line_naming_file_line_and_column(capsys, domain, problem, where, message):
+    dom = BAD / domain if domain else BLOCKS_DOMAIN
+    code, out, err = run(capsys, "plan", dom, BAD / problem)
+    bad_file = dom if domain else BAD / problem
+    assert (code, out) == (exitcodes.BAD_INPUT, "")
+    assert err == f"tamp plan: error: {bad_file}{where}: {message}\n"
+
+
+def test_the_base_of_the_malformed_cases_is_well_formed(capsys):
+    code, out, err = run(capsys, "plan", BLOCKS_DOMAIN, BAD / "problem.pddl", "--json")
+    assert code == exitcodes.SUCCESS and json.loads(out)["plan_length"] == 6 and err == ""
+
+
+def test_untyped_objects_against_a_typed_domain_warn(capsys):
+    code, _, err = run(capsys, "plan", BLOCKS_DOMAIN, BAD / "objects-untyped.pddl")
+    assert code == exitcodes.UNSOLVABLE
+    assert err == (f"tamp plan: warning: {BAD / 'objects-untyped.pddl'}: no action is applicable to any object: "
+                   "no object has the type(s) block its parameters take\n")
+
+
+def test_deeply_nested_formula_is_one_line(capsys, tmp_path):
+    goal = "(on a b)"
+    for _ in range(3000):
+        goal = f"(not {goal})"
+    deep = tmp_path / "deep.pddl"
+    deep.write_text((BAD / "problem.pddl").read_text().replace("(:goal (and (on a b) (on b c)))", f"(:goal {goal})"))
+    code, _, err = run(capsys, "plan", BLOCKS_DOMAIN, deep)
+    assert code == exitcodes.BAD_INPUT and err == f"tamp plan: error: {deep}: a formula is nested too deeply\n"

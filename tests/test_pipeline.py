@@ -1,5 +1,7 @@
 """plan-and-execute: scene from a PDDL problem, skills from a plan, execution with checks and re-planning,
 perception and policy plug-ins chosen by name."""
+from pathlib import Path
+
 import pytest
 
 from domains import BLOCKSWORLD_DOMAIN, DEFAULT_SCENE_PROBLEM
@@ -45,6 +47,16 @@ def test_a_problem_without_colour_cubes_is_no_scene(capsys, tmp_path):
     assert main(["plan-and-execute", "--problem", str(problem)]) == BAD_INPUT
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "named by colour" in err
+
+
+def test_a_goal_cube_missing_from_the_scene_is_bad_input(capsys, tmp_path):
+    problem = tmp_path / "s.pddl"
+    text = Path(DEFAULT_SCENE_PROBLEM).read_text()
+    problem.write_text(text.replace("yellow - block", "yellow magenta - block").replace("(:goal (and", "(:goal (and (on magenta red)"))
+    assert main(["plan-and-execute", "--plan-only", "--problem", str(problem)]) == BAD_INPUT
+    err = capsys.readouterr().err
+    assert err == (f"tamp plan-and-execute: error: {problem}: the goal fact (on magenta red) names magenta, "
+                   "which is not in the scene\n")
 
 
 def test_plan_pairs_become_commands_with_expected_effects():

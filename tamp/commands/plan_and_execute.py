@@ -42,7 +42,7 @@ def run(args) -> int:
     from tamp.pipeline import describe_plan, scene_from_task
 
     task = load_task(BLOCKSWORLD_DOMAIN, args.problem)
-    scene_from_task(task)  # a problem that is no tabletop scene fails here, before any simulation
+    scene_from_task(task, str(args.problem))  # a problem that is no tabletop scene fails here, before any simulation
     planner = _planner(args)
     print(f"Scene {task.describe()}")
     if args.plan_only:

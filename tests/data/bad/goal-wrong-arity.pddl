@@ -1,0 +1,5 @@
+(define (problem bad-base)
+  (:domain blocksworld)
+  (:objects a b c - block)
+  (:init (on-table a) (on-table b) (on c a) (clear b) (clear c) (handempty))
+  (:goal (and (on a b) (on b c a))))
