@@ -44,7 +44,10 @@ class Configuration:
 
 def parse_configurations(text: str, search: str = "astar") -> list[Configuration]:
     """'hmax,lmcut,hgn:PATH@10' -> configurations; an hgn entry is named after its folder
-    (prefixed with 'hgn-' unless it starts with 'hgn'), plus '@M'."""
+    (prefixed with 'hgn-' unless it starts with 'hgn'), plus '@M'. ValueError for an unknown or
+    repeated name, or none."""
+    from planner.heuristics import HEURISTICS
+
     configs = []
     for item in filter(None, (s.strip() for s in text.split(","))):
         if item.startswith("hgn:"):
@@ -55,8 +58,13 @@ def parse_configurations(text: str, search: str = "astar") -> list[Configuration
             folder = Path(path).name
             label = (folder if folder.startswith("hgn") else f"hgn-{folder}") + (f"@{steps_n}" if steps_n else "")
             configs.append(Configuration(label, "hgn", search, str(path), steps_n))
-        else:
+        elif item in HEURISTICS and item != "hgn":
             configs.append(Configuration(item, item, search))
+        else:
+            known = ", ".join(sorted(h for h in HEURISTICS if h != "hgn"))
+            raise ValueError(f"unknown heuristic '{item}' (known: {known}, or hgn:PATH[@M])")
+    if not configs:
+        raise ValueError(f"'{text}' names no heuristic")
     names = [c.name for c in configs]
     if len(set(names)) != len(names):
         raise ValueError(f"duplicate configuration names in '{text}'")

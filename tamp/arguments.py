@@ -6,6 +6,11 @@ import math
 from pathlib import Path
 
 
+class UsageError(Exception):
+    """Options that parse but do not go together (or name nothing usable): one line, exit 2,
+    like argparse's own usage errors."""
+
+
 class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefaultsHelpFormatter):
     """Descriptions as written; an option's default shown after its help, unless there is none to
     show (None, a flag's False) or the help already says it."""
@@ -45,6 +50,24 @@ def size_range(text: str) -> list[int]:
     return sizes
 
 
+def problem_sizes(text: str) -> list[int]:
+    """`size_range` of BlocksWorld problem sizes: at least 2 blocks (1 block has one state, so no
+    goal differs from the start)."""
+    sizes = size_range(text)
+    if min(sizes) < 2:
+        raise argparse.ArgumentTypeError(f"a problem needs at least 2 blocks (one block has a single state), "
+                                         f"got '{text}'")
+    return sizes
+
+
+def output_folder(text: str) -> Path:
+    """An argparse type: a folder to write into (made if missing), not an existing file."""
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"'{text}' exists and is not a folder")
+    return path
+
+
 def add_subcommand(sub, name: str, help: str, description: str | None = None) -> argparse.ArgumentParser:
     """A subcommand parser with the shared formatter."""
     return sub.add_parser(name, help=help, description=description or help, formatter_class=HelpFormatter)
@@ -61,14 +84,30 @@ def add_heuristic_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def heuristic_options(args) -> dict:
-    """The keyword options of `make_heuristic` for the parsed heuristic arguments."""
-    from planner.errors import PlanningInputError
-
+    """The keyword options of `make_heuristic` for the parsed heuristic arguments; UsageError for
+    --model / --hgn-steps without --heuristic hgn, or hgn without --model."""
     if args.heuristic != "hgn":
         if args.model is not None or args.hgn_steps is not None:
-            raise PlanningInputError(f"--model and --hgn-steps are for --heuristic hgn, not {args.heuristic}")
+            raise UsageError(f"--model and --hgn-steps are for --heuristic hgn, not {args.heuristic}")
         return {}
+    if args.model is None:
+        raise UsageError("--heuristic hgn needs --model PATH (e.g. checkpoints/hgn-blocksworld-opt)")
     return {"model": args.model, "steps": args.hgn_steps}
+
+
+def add_search_arguments(p: argparse.ArgumentParser) -> None:
+    """--search (from the registry) and wastar's --weight."""
+    from planner.search import ALGORITHMS
+
+    p.add_argument("--search", choices=ALGORITHMS, default="astar", help="search algorithm")
+    p.add_argument("--weight", type=positive(float), default=None, help="weight of h in wastar (default: 2)")
+
+
+def search_weight(args) -> float:
+    """The weight of the parsed search arguments; UsageError for --weight without --search wastar."""
+    if args.weight is not None and args.search != "wastar":
+        raise UsageError(f"--weight is for --search wastar, not {args.search}")
+    return 2.0 if args.weight is None else args.weight
 
 
 def add_verbose(p: argparse.ArgumentParser) -> None:

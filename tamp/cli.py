@@ -1,19 +1,5 @@
-"""The `tamp` command line: one entry point, a subcommand per job (see `tamp.commands`).
-
-Exit codes (mirroring Fast Downward's where it has one):
-   0  solved / success
-   1  validate: the plan is not valid
-   2  bad command-line usage (argparse)
-  11  unsolvable: the search exhausted the reachable state space
-  22  memory limit reached
-  23  time limit reached
-  31  bad input: unreadable or malformed PDDL, inconsistent problem
-  34  unsupported PDDL feature (requirement or construct)
-  35  missing, corrupt or incompatible model checkpoint
-  36  missing, unreadable or foreign episode dataset
-  40  plan-and-execute: the goal was not reached in the simulated scene
- 130  interrupted (Ctrl-C)
-"""
+"""The `tamp` command line: one entry point, a subcommand per job (see `tamp.commands`); its exit
+codes are `tamp.exitcodes`."""
 from __future__ import annotations
 
 import argparse
@@ -21,14 +7,14 @@ import sys
 import warnings
 
 from planner.errors import PlanningInputError, PlanningWarning, UnsupportedFeatureError
-from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT, INTERRUPTED, UNSUPPORTED
+from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT, INTERRUPTED, UNSUPPORTED, USAGE, help_text
 
 
 def build_parser() -> argparse.ArgumentParser:
     from tamp.commands import add_parsers
 
     parser = argparse.ArgumentParser(prog="tamp", description="Object-centric task planning with learned "
-                                     "heuristics and skills.\n" + __doc__.split("\n", 1)[1],
+                                     "heuristics and skills.\n\n" + help_text(),
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     add_parsers(parser.add_subparsers(dest="command", required=True, metavar="COMMAND"))
     return parser
@@ -39,8 +25,9 @@ def error_kinds() -> list[tuple[type, str, int]]:
     end a command with one line instead of a traceback."""
     from planner.hgn.checkpoint import CheckpointError
     from skills.errors import DatasetError
+    from tamp.arguments import UsageError
 
-    return [(CheckpointError, "bad checkpoint", BAD_CHECKPOINT), (DatasetError, "bad dataset", BAD_DATASET),
+    return [(UsageError, "error", USAGE), (CheckpointError, "bad checkpoint", BAD_CHECKPOINT), (DatasetError, "bad dataset", BAD_DATASET),
             (UnsupportedFeatureError, "unsupported", UNSUPPORTED), (PlanningInputError, "error", BAD_INPUT)]
 
 

@@ -223,3 +223,43 @@ def test_deeply_nested_formula_is_one_line(capsys, tmp_path):
     deep.write_text((BAD / "problem.pddl").read_text().replace("(:goal (and (on a b) (on b c)))", f"(:goal {goal})"))
     code, _, err = run(capsys, "plan", BLOCKS_DOMAIN, deep)
     assert code == exitcodes.BAD_INPUT and err == f"tamp plan: error: {deep}: a formula is nested too deeply\n"
+
+
+def test_readme_exit_code_table_is_the_one_in_exitcodes():
+    readme = (Path(__file__).parent.parent / "README.md").read_text()
+    assert exitcodes.markdown_table() in readme
+    assert all(f"{code:>4}  " in exitcodes.help_text() for code in exitcodes.MEANING)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["plan", BLOCKS_DOMAIN, BAD / "problem.pddl", "--weight", "5"], "--weight is for --search wastar, not astar"),
+    (["plan", BLOCKS_DOMAIN, BAD / "problem.pddl", "--heuristic", "hgn"], "--heuristic hgn needs --model PATH"),
+    (["plan", BLOCKS_DOMAIN, BAD / "problem.pddl", "--model", "m"], "--model and --hgn-steps are for --heuristic hgn"),
+    (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", "nonsense"], "unknown heuristic 'nonsense'"),
+    (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", ""], "names no heuristic"),
+    (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", "hgn:checkpoints/hgn-blocksworld-opt@100"],
+     "the model was trained with 10 steps"),
+    (["collect", "--out", "{tmp}/d.hdf5", "--variations", "99", "--no-render"], "unknown variation '99'"),
+])
+def test_usage_errors_exit_2_with_one_line_before_any_work(capsys, tmp_path, argv, message):
+    (tmp_path / "b").mkdir()
+    (tmp_path / "b" / "domain.pddl").write_text(BLOCKS_DOMAIN.read_text())
+    argv = [str(a).replace("{tmp}", str(tmp_path)) for a in argv]
+    if argv[0] == "benchmark":
+        argv[2] = str(tmp_path / "b")
+    code, out, err = run(capsys, *argv)
+    assert (code, out) == (exitcodes.USAGE, "")
+    assert err.count("\n") == 1 and message in err
+    assert not (tmp_path / "b" / "runs.jsonl").exists() and not (tmp_path / "d.hdf5").exists()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["generate", "blocksworld", "{tmp}/g", "--blocks", "1"], "a problem needs at least 2 blocks"),
+    (["train-gnn", "--train-blocks", "1-3", "--out", "{tmp}/m"], "a problem needs at least 2 blocks"),
+    (["generate", "blocksworld", BAD / "problem.pddl"], "exists and is not a folder"),
+])
+def test_values_with_no_meaning_are_refused_by_the_parser(capsys, tmp_path, argv, message):
+    with pytest.raises(SystemExit) as exit_:
+        main([str(a).replace("{tmp}", str(tmp_path)) for a in argv])
+    assert exit_.value.code == exitcodes.USAGE and message in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())

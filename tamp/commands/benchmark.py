@@ -7,7 +7,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from tamp.arguments import add_subcommand, positive, size_range
+from tamp.arguments import UsageError, add_subcommand, positive, size_range
 from tamp.exitcodes import SUCCESS
 
 
@@ -48,16 +48,18 @@ def run(args) -> int:
     from planner.hgn.checkpoint import read_config
 
     if args.problems is None or args.out is None:
-        raise PlanningInputError("tamp benchmark needs --problems DIR and --out DIR")
+        raise UsageError("tamp benchmark needs --problems DIR and --out DIR")
     if not (args.problems / "domain.pddl").exists():
         raise PlanningInputError("no domain.pddl in the problems folder", str(args.problems))
     try:
         configs = parse_configurations(args.heuristics, args.search)
     except ValueError as e:
-        raise PlanningInputError(f"--heuristics: {e}")
+        raise UsageError(f"--heuristics: {e}")
     for c in configs:
-        if c.model:
-            read_config(c.model)  # a bad model fails here, once, not in every run
+        if c.model:  # a bad model or step count fails here, once, not in every run
+            trained = read_config(c.model)["model"].get("steps")
+            if c.steps and trained and c.steps > trained:
+                raise UsageError(f"--heuristics: {c.name}: the model was trained with {trained} steps")
     new = run_benchmark(args.problems, configs, args.out, args.time_limit, args.memory_limit, args.jobs,
                         args.executor, args.address)
     print(f"{len(new)} runs appended to {args.out / 'runs.jsonl'}")

@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import add_subcommand, add_verbose, apply_verbose, positive
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive
 from tamp.exitcodes import SUCCESS
 
 
@@ -51,19 +51,18 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from domains.blocksworld.tabletop import check_cubes
-    from planner.errors import PlanningInputError
     from skills.collect import collect, env_args
     from skills.commands import select_variations
 
     if args.out is None:
-        raise PlanningInputError("collect needs --out DATASET.hdf5")
+        raise UsageError("collect needs --out DATASET.hdf5")
     cubes = [c.strip() for c in args.cubes.split(",")]
     try:
         variations = select_variations(args.env, args.variations, cubes)
         if args.env == "blocks":
             check_cubes(cubes)
     except ValueError as e:
-        raise PlanningInputError(str(e))
+        raise UsageError(str(e))
     apply_verbose(args)
     setup = env_args(args.env, args.robot, args.camera_size, not args.no_depth, args.eye_in_hand, cubes,
                      not args.no_render)
@@ -87,10 +86,8 @@ def run_info(args) -> int:
 
 
 def run_replay(args) -> int:
-    from planner.errors import PlanningInputError
-
     if args.video.suffix.lower() not in (".mp4", ".gif"):
-        raise PlanningInputError("--video must end in .mp4 or .gif", str(args.video))
+        raise UsageError(f"--video {args.video}: must end in .mp4 or .gif")
     apply_verbose(args)
     from skills.replay import replay_frames, write_video
 

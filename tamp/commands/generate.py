@@ -1,9 +1,7 @@
 """`tamp generate`: uniformly random BlocksWorld problems."""
 from __future__ import annotations
 
-from pathlib import Path
-
-from tamp.arguments import add_subcommand, positive, size_range
+from tamp.arguments import add_subcommand, output_folder, positive, problem_sizes
 from tamp.exitcodes import SUCCESS
 
 
@@ -12,8 +10,8 @@ def add_parser(sub) -> None:
                        "Uniformly random BlocksWorld problems (initial and goal states drawn uniformly from all "
                        "states), files bw-NN-KK.pddl plus domain.pddl.")
     p.add_argument("domain", choices=["blocksworld"], help="the domain")
-    p.add_argument("out", type=Path, help="output folder")
-    p.add_argument("--blocks", type=size_range, default="5-10", help="problem sizes, e.g. 5-10 or 3,4,11")
+    p.add_argument("out", type=output_folder, help="output folder")
+    p.add_argument("--blocks", type=problem_sizes, default="5-10", help="problem sizes, e.g. 5-10 or 3,4,11")
     p.add_argument("--per-size", type=positive(int), default=10, help="problems per size")
     p.add_argument("--seed", type=int, default=0, help="problem (n, k) depends only on (seed, n, k)")
     p.set_defaults(run=run)

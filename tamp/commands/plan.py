@@ -5,20 +5,19 @@ import json
 import time
 from pathlib import Path
 
-from tamp.arguments import add_heuristic_arguments, add_subcommand, heuristic_options, positive
+from tamp.arguments import (add_heuristic_arguments, add_search_arguments, add_subcommand, heuristic_options,
+                            positive, search_weight)
 from tamp.exitcodes import EXIT_OF_STATUS
 
 
 def add_parser(sub) -> None:
-    from planner.search import ALGORITHMS
 
     p = add_subcommand(sub, "plan", "solve a PDDL problem",
                        "Ground DOMAIN/PROBLEM to STRIPS and search for a plan; print it with Fast Downward's "
                        "statistics lines (exit codes: see `tamp --help`).")
     p.add_argument("domain", type=Path, help="PDDL domain file")
     p.add_argument("problem", type=Path, help="PDDL problem file")
-    p.add_argument("--search", choices=ALGORITHMS, default="astar", help="search algorithm")
-    p.add_argument("--weight", type=positive(float), default=2.0, help="weight of h in wastar")
+    add_search_arguments(p)
     add_heuristic_arguments(p)
     p.add_argument("--time-limit", type=positive(float), default=None, metavar="S",
                    help="seconds for parsing, grounding and search together (default: none)")
@@ -37,9 +36,10 @@ def run(args) -> int:
     from planner.validate import write_plan
 
     t0 = time.perf_counter()
+    options, weight = heuristic_options(args), search_weight(args)  # usage errors before any work
     task = load_task(args.domain, args.problem)
-    evaluator = make_heuristic(args.heuristic, task, **heuristic_options(args))
-    result = search(task, evaluator, args.search, weight=args.weight, time_limit=args.time_limit,
+    evaluator = make_heuristic(args.heuristic, task, **options)
+    result = search(task, evaluator, args.search, weight=weight, time_limit=args.time_limit,
                     memory_limit_mb=args.memory_limit, heuristic_name=args.heuristic, start_time=t0)
     if args.plan_file and result.solved:
         write_plan(args.plan_file, result.plan, result.plan_cost, task.unit_cost)

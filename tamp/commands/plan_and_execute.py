@@ -3,14 +3,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import (add_heuristic_arguments, add_plugin_arguments, add_subcommand, add_verbose,
-                            apply_verbose, heuristic_options, plugin_context, positive)
+from tamp.arguments import (UsageError, add_heuristic_arguments, add_plugin_arguments, add_search_arguments, add_subcommand,
+                            add_verbose, apply_verbose, heuristic_options, plugin_context, positive, search_weight)
 from tamp.exitcodes import EXECUTION_FAILED, EXIT_OF_STATUS, SUCCESS
 
 
 def add_parser(sub) -> None:
     from domains import DEFAULT_SCENE_PROBLEM
-    from planner.search import ALGORITHMS
     from skills.policy import POLICIES
     from skills.sim import ROBOTS
 
@@ -20,8 +19,7 @@ def add_parser(sub) -> None:
                        "perceived state until the goal holds.")
     p.add_argument("--problem", type=Path, default=DEFAULT_SCENE_PROBLEM,
                    help="PDDL problem of the scene, cubes named by colour (the bundled default scene)")
-    p.add_argument("--search", choices=ALGORITHMS, default="astar", help="search algorithm")
-    p.add_argument("--weight", type=positive(float), default=2.0, help="weight of h in wastar")
+    add_search_arguments(p)
     add_heuristic_arguments(p)
     p.add_argument("--time-limit", type=positive(float), default=60.0, metavar="S", help="seconds per plan")
     p.add_argument("--robot", choices=list(ROBOTS), default="ur5e", help="the arm that executes the skills")
@@ -41,9 +39,9 @@ def run(args) -> int:
     from planner import load_task
     from tamp.pipeline import describe_plan, scene_from_task
 
+    planner = _planner(args)  # usage errors before any work
     task = load_task(BLOCKSWORLD_DOMAIN, args.problem)
     scene_from_task(task, str(args.problem))  # a problem that is no tabletop scene fails here, before any simulation
-    planner = _planner(args)
     print(f"Scene {task.describe()}")
     if args.plan_only:
         result = planner(task)
@@ -56,9 +54,9 @@ def _planner(args):
     from planner.heuristics import make_heuristic
     from planner.search import search
 
-    options = heuristic_options(args)
+    options, weight = heuristic_options(args), search_weight(args)
     return lambda task: search(task, make_heuristic(args.heuristic, task, **options), args.search,
-                               weight=args.weight, time_limit=args.time_limit, heuristic_name=args.heuristic)
+                               weight=weight, time_limit=args.time_limit, heuristic_name=args.heuristic)
 
 
 def _execute(args, task, planner) -> int:
@@ -67,8 +65,7 @@ def _execute(args, task, planner) -> int:
     from tamp.pipeline import describe_plan, plan_and_execute
 
     if args.video and args.video.suffix.lower() not in (".mp4", ".gif"):
-        from planner.errors import PlanningInputError
-        raise PlanningInputError("--video must end in .mp4 or .gif", str(args.video))
+        raise UsageError(f"--video {args.video}: must end in .mp4 or .gif")
     apply_verbose(args)
     print(f"Executing in simulation: robot {args.robot}, perception {args.perception}, skills {args.skills}")
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import add_subcommand, add_verbose, apply_verbose, positive
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive
 from tamp.exitcodes import SUCCESS
 
 
@@ -40,7 +40,6 @@ def run(args) -> int:
     from perception.cod import data
     from perception.cod.config import CODConfig
     from perception.cod.train import CODTrainConfig, train, training_metadata
-    from planner.errors import PlanningInputError
     from tamp import __version__
     from tqdm import tqdm
 
@@ -53,7 +52,7 @@ def run(args) -> int:
                            model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update)
     unknown = sorted(set(holdout) - set(frames.variation))
     if unknown:
-        raise PlanningInputError(f"--holdout-variations: {unknown[0]} is not a variation of the data")
+        raise UsageError(f"--holdout-variations: {unknown[0]} is not a variation of the data")
     print(f"{len(frames)} agent frames of {len(set(frames.episode))} episodes, {len(frames.demos)} demonstrations, "
           f"{len(set(frames.variation))} variations")
     cfg = CODTrainConfig(epochs=args.epochs, lr=args.lr, holdout_variations=holdout, seed=args.seed)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import add_subcommand, positive, size_range
+from tamp.arguments import add_subcommand, positive, problem_sizes
 from tamp.exitcodes import SUCCESS
 
 
@@ -12,7 +12,7 @@ def add_parser(sub) -> None:
                        "Generate BlocksWorld problems, label the states along reference plans (opt: Fast Downward "
                        "astar(lmcut()); noopt: lama-first), train STRIPS-HGN, and write OUT/config.json + "
                        "OUT/model.safetensors. Resumes an interrupted run in OUT.")
-    p.add_argument("--train-blocks", type=size_range, default="5-10", help="training problem sizes")
+    p.add_argument("--train-blocks", type=problem_sizes, default="5-10", help="training problem sizes")
     p.add_argument("--per-size", type=positive(int), default=40, help="training problems per size")
     p.add_argument("--labels", choices=["opt", "noopt"], default="opt", help="optimal or satisficing plans")
     p.add_argument("--steps", type=positive(int), default=10, help="message-passing steps M")
@@ -35,10 +35,13 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from domains.blocksworld.generator import generate
     from planner.errors import PlanningInputError
+    from planner.hgn.checkpoint import read_config
     from planner.hgn.data import LABEL_SOURCES, build_dataset, label_problems
     from planner.hgn.train import TrainConfig, train, training_metadata
     from tamp import __version__
 
+    if args.init_from is not None:
+        read_config(args.init_from)  # a bad checkpoint fails now, not after labelling
     problems = generate(args.data / "problems", args.train_blocks, args.per_size, args.seed)
     domain = args.data / "problems" / "domain.pddl"
     print(f"labelling {len(problems)} problems with {LABEL_SOURCES[args.labels]} (cached in {args.data / 'labels'})")
