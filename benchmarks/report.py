@@ -14,12 +14,12 @@ Writes report.md, one CSV per table and PNG plots into the output folder.
 from __future__ import annotations
 
 import csv
-import json
-import math
 import statistics
+import sys
 from collections import defaultdict
 from pathlib import Path
 
+from benchmarks.runner import read_runs
 from planner.oracle import OPTIMAL_CONFIGS, parse_fd_log
 
 REFERENCE_CONFIG = {("astar", "hmax"): "astar-hmax", ("astar", "hadd"): "astar-hadd",
@@ -34,16 +34,6 @@ def config_order(name: str):
     base, _, steps = name.partition("@")
     rank = CLASSICAL_ORDER.index(base) if base in CLASSICAL_ORDER else len(CLASSICAL_ORDER)
     return rank, base, int(steps) if steps.isdigit() else 0
-
-
-def load_runs(path: Path) -> list[dict]:
-    runs = []
-    for line in path.read_text().splitlines():
-        try:
-            runs.append(json.loads(line))
-        except json.JSONDecodeError:
-            continue
-    return runs
 
 
 def load_reference(path: Path) -> dict[tuple[str, str], dict]:
@@ -189,7 +179,10 @@ def write_report(results: Path, out: Path | None = None, reference: Path | None 
     """Write report.md, CSVs and plots for RESULTS/runs.jsonl; returns the report's path."""
     out = out or results
     out.mkdir(parents=True, exist_ok=True)
-    runs = [r for r in load_runs(results / "runs.jsonl") if r.get("size") is not None]
+    runs, unreadable = read_runs(results / "runs.jsonl")
+    if unreadable:
+        print(f"{results / 'runs.jsonl'}: {unreadable} line(s) could not be read and are left out", file=sys.stderr)
+    runs = [r for r in runs if r.get("size") is not None]
     configs = sorted({r["config"] for r in runs}, key=config_order)
     sizes = sorted({r["size"] for r in runs})
     lo, hi = in_distribution

@@ -8,6 +8,7 @@ the same result lines (`executor="ray"`).
 """
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import platform
@@ -18,6 +19,7 @@ import sys
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor, as_completed
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -113,27 +115,60 @@ def run_one(domain: str, problem: str, config: dict, time_limit: float, memory_l
     return line
 
 
-def finished_pairs(runs_file: Path) -> set[tuple[str, str]]:
-    if not runs_file.exists():
-        return set()
-    done = set()
-    for line in runs_file.read_text().splitlines():
+def read_runs(runs_file: Path) -> tuple[list[dict], int]:
+    """(the result lines of a runs.jsonl, how many lines could not be read)."""
+    runs, bad = [], 0
+    for line in runs_file.read_text().splitlines() if runs_file.exists() else []:
         try:
-            r = json.loads(line)
+            runs.append(json.loads(line))
         except json.JSONDecodeError:
-            continue  # a line cut by a crash: that pair runs again
-        if r.get("status") != "error":  # a run that failed to start runs again
-            done.add((r["problem"], r["config"]))
-    return done
+            bad += 1
+    return runs, bad
+
+
+def finished_pairs(runs_file: Path) -> set[tuple[str, str]]:
+    """The (problem, configuration) pairs with a result; a run that failed to start runs again."""
+    return {(r["problem"], r["config"]) for r in read_runs(runs_file)[0] if r.get("status") != "error"}
+
+
+def drop_torn_line(runs_file: Path) -> int:
+    """Cut a last line left unfinished by a kill mid-write (so the next record starts on a line of
+    its own); returns the bytes dropped. That pair has no result and runs again."""
+    if not runs_file.exists():
+        return 0
+    data = runs_file.read_bytes()
+    if not data or data.endswith(b"\n"):
+        return 0
+    keep = data.rfind(b"\n") + 1
+    with open(runs_file, "r+b") as f:
+        f.truncate(keep)
+    return len(data) - keep
+
+
+@contextmanager
+def results_lock(out: Path):
+    """Hold OUT/.lock for a benchmark's whole run; BlockingIOError if another process holds it (two
+    runs on one folder would run every pair twice)."""
+    out.mkdir(parents=True, exist_ok=True)
+    with open(out / ".lock", "a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
 
 
 def run_benchmark(problems_dir: Path, configs: list[Configuration], out: Path, time_limit: float = 300,
                   memory_limit: float | None = None, jobs: int = 1, executor: str = "local",
                   address: str | None = None, progress: bool = True) -> list[dict]:
-    """Run every unfinished (problem, configuration) pair; returns the new result lines."""
+    """Run every unfinished (problem, configuration) pair; returns the new result lines. The
+    caller holds `results_lock(out)`."""
     domain = problems_dir / "domain.pddl"
     out.mkdir(parents=True, exist_ok=True)
     runs_file = out / "runs.jsonl"
+    torn = drop_torn_line(runs_file)
+    if torn:
+        print(f"{runs_file}: dropped an unfinished last line ({torn} bytes); that run is redone", file=sys.stderr)
     done = finished_pairs(runs_file)
     todo = [(p, c) for p in list_problems(problems_dir) for c in configs if (p.stem, c.name) not in done]
     with open(out / "commands.txt", "a") as f:  # the report cites how its runs were made

@@ -6,7 +6,7 @@ import shutil
 import pytest
 
 from benchmarks.report import cell_values, load_reference, markdown_table, table, write_report
-from benchmarks.runner import Configuration, parse_configurations, run_benchmark
+from benchmarks.runner import Configuration, parse_configurations, results_lock, run_benchmark
 from conftest import reference
 
 
@@ -33,6 +33,28 @@ def test_configurations_parse_names_models_and_steps():
                                    "checkpoints/hgn-blocksworld-opt", "--hgn-steps", "5"]
     with pytest.raises(ValueError, match="duplicate"):
         parse_configurations("hmax,hmax")
+
+
+def test_a_torn_last_line_is_cut_and_its_run_redone(tiny_problems, tmp_path, capsys):
+    for name in ("bw-04-01", "bw-05-00"):
+        (tiny_problems / f"{name}.pddl").unlink()
+    out = tmp_path / "results"
+    out.mkdir()
+    (out / "runs.jsonl").write_text('{"problem": "bw-03-00", "conf')  # a kill mid-write
+    new = run_benchmark(tiny_problems, parse_configurations("blind"), out, time_limit=30, progress=False)
+    assert [r["problem"] for r in new] == ["bw-03-00"]
+    lines = (out / "runs.jsonl").read_text().splitlines()
+    assert len(lines) == 1 and json.loads(lines[0])["solved"]
+    assert "dropped an unfinished last line (29 bytes)" in capsys.readouterr().err
+
+
+def test_a_second_benchmark_on_one_folder_is_refused(tmp_path):
+    with results_lock(tmp_path / "results"):
+        with pytest.raises(BlockingIOError):
+            with results_lock(tmp_path / "results"):
+                pass
+    with results_lock(tmp_path / "results"):  # released
+        pass
 
 
 @pytest.mark.slow

@@ -43,7 +43,7 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from benchmarks.runner import parse_configurations, run_benchmark
+    from benchmarks.runner import parse_configurations, results_lock, run_benchmark
     from planner.errors import PlanningInputError
     from planner.hgn.checkpoint import read_config
 
@@ -60,8 +60,12 @@ def run(args) -> int:
             trained = read_config(c.model)["model"].get("steps")
             if c.steps and trained and c.steps > trained:
                 raise UsageError(f"--heuristics: {c.name}: the model was trained with {trained} steps")
-    new = run_benchmark(args.problems, configs, args.out, args.time_limit, args.memory_limit, args.jobs,
-                        args.executor, args.address)
+    try:
+        with results_lock(args.out):
+            new = run_benchmark(args.problems, configs, args.out, args.time_limit, args.memory_limit, args.jobs,
+                                args.executor, args.address)
+    except BlockingIOError:
+        raise UsageError(f"another tamp benchmark is writing to {args.out} (it holds {args.out / '.lock'})") from None
     print(f"{len(new)} runs appended to {args.out / 'runs.jsonl'}")
     return SUCCESS
 
