@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-MIN_SCORE = 0.5
+MIN_SCORE = 0.3  # a cube's probability is split over its classes; colour naming drops stray boxes
 CAMERA = "front"
 DEFAULT_MODEL = Path("checkpoints/cod-blocks")
 

@@ -7,12 +7,14 @@ z forward; depth is the distance along z), and the centres go through the same g
 ground truth (`facts_from_positions`). A cube's visible surface lies up to half a cube in front
 of its centre, so the centre is taken half a cube further along the horizontal view direction,
 and its height is snapped to the resting level (table + k cube edges) nearest its top face.
+From one view a tower can hide the lower cubes of a tower behind it; one hidden cube is filled
+in where the seen cubes make its place certain (`facts_with_hidden`).
 """
 from __future__ import annotations
 
 import numpy as np
 
-from domains.blocksworld.tabletop import COLOURS, CUBE_HALF, TABLE_TOP_Z, facts_from_positions
+from domains.blocksworld.tabletop import COLOURS, CUBE_HALF, TABLE_TOP_Z, facts_from_positions, rests_on
 
 MIN_COLOUR_PIXELS = 4
 COLOUR_DISTANCE = 0.28  # largest RGB distance (0-1 scale) of a pixel from a cube's colour, lit or shaded
@@ -38,16 +40,18 @@ def box_pixels(box, mask: np.ndarray) -> int:
 
 
 def name_boxes(boxes, masks: dict[str, np.ndarray]) -> dict[int, str]:
-    """Box index -> colour, each colour and box used at most once, assigned greedily by the most
-    pixels of a colour inside a box (a tower's lower box also holds pixels of the cube above it,
-    so a box is not simply named by its commonest colour); pairs under MIN_COLOUR_PIXELS are not."""
-    pairs = sorted(((box_pixels(box, m), i, c) for i, box in enumerate(boxes) for c, m in masks.items()),
-                   reverse=True)
-    named: dict[int, str] = {}
-    for count, i, colour in pairs:
-        if count >= MIN_COLOUR_PIXELS and i not in named and colour not in named.values():
-            named[i] = colour
-    return named
+    """Box index -> colour, each colour and box used at most once, by the assignment with the most
+    pixels of the assigned colours inside their boxes in total (a box also holds pixels of the
+    cubes it overlaps, e.g. the one above it in a tower, so a box is not simply named by its
+    commonest colour, nor greedily); pairs under MIN_COLOUR_PIXELS are not named."""
+    from scipy.optimize import linear_sum_assignment
+
+    colours = list(masks)
+    if not len(boxes) or not colours:
+        return {}
+    counts = np.array([[box_pixels(box, masks[c]) for c in colours] for box in boxes])
+    rows, cols = linear_sum_assignment(counts, maximize=True)
+    return {int(i): colours[j] for i, j in zip(rows, cols) if counts[i, j] >= MIN_COLOUR_PIXELS}
 
 
 def backproject(pixels: np.ndarray, depth: np.ndarray, intrinsics: np.ndarray, camera_to_world: np.ndarray):
@@ -89,6 +93,35 @@ def cube_positions(boxes, image: np.ndarray, depth: np.ndarray, intrinsics, came
     return positions
 
 
+def missing_supports(positions: dict[str, np.ndarray]) -> list[np.ndarray]:
+    """Centres where a cube must be but none was seen: under every seen cube above the table with no
+    seen cube below it, and so on down to the table."""
+    gaps = []
+    for pos in positions.values():
+        below = pos - np.array([0.0, 0.0, 2 * CUBE_HALF])
+        while below[2] > TABLE_TOP_Z and not any(rests_on(pos, p) for p in [*positions.values(), *gaps]):
+            gaps.append(below)
+            pos, below = below, below - np.array([0.0, 0.0, 2 * CUBE_HALF])
+    return gaps
+
+
+def facts_with_hidden(positions: dict[str, np.ndarray], cubes) -> set[str]:
+    """BlocksWorld facts of the cubes at `positions`, and of the one cube of `cubes` not seen when
+    there is exactly one (a tower in front hides a tower behind it from a single view) and where
+    it is is certain: under the one seen cube that lacks a support, or, when none lacks one, on
+    the table with nothing on it. With more cubes unseen, they are left out."""
+    unseen = [c for c in cubes if c not in positions]
+    gaps = missing_supports(positions) if len(unseen) == 1 else []
+    if len(unseen) == 1 and len(gaps) == 1:
+        positions = {**positions, unseen[0]: gaps[0]}
+    facts = facts_from_positions(positions)
+    if len(unseen) == 1 and not gaps:
+        facts |= {f"(on-table {unseen[0]})", f"(clear {unseen[0]})"}
+    return facts
+
+
 def scene_facts(boxes, image, depth, intrinsics, camera_to_world, cubes=None) -> set[str]:
-    """BlocksWorld facts (hand empty) of the cubes seen in `boxes`."""
-    return facts_from_positions(cube_positions(boxes, image, depth, intrinsics, camera_to_world, cubes))
+    """BlocksWorld facts (hand empty) of the cubes seen in `boxes`, and of a hidden one where
+    `facts_with_hidden` can place it (given `cubes`)."""
+    positions = cube_positions(boxes, image, depth, intrinsics, camera_to_world, cubes)
+    return facts_with_hidden(positions, cubes) if cubes else facts_from_positions(positions)

@@ -197,3 +197,35 @@ def test_scene_to_facts_recovers_the_state_from_boxes_and_depth():
             checked += 1
         env.close()
     assert checked == 12
+
+
+def _level(x, y, k):
+    from domains.blocksworld.tabletop import CUBE_HALF, TABLE_TOP_Z
+
+    return np.array([x, y, TABLE_TOP_Z + CUBE_HALF + 2 * CUBE_HALF * k])
+
+
+def test_a_cube_hidden_behind_a_tower_is_filled_in_only_where_certain():
+    from perception.scene_state import facts_with_hidden
+
+    cubes = ["red", "green", "blue", "yellow"]
+    seen = {"red": _level(0.07, 0, 0), "green": _level(0.07, 0, 1), "blue": _level(-0.07, 0, 1)}
+    facts = facts_with_hidden(seen, cubes)  # blue floats: the unseen yellow is under it
+    assert {"(on blue yellow)", "(on-table yellow)", "(clear blue)", "(on green red)"} <= facts
+    assert "(clear yellow)" not in facts
+    seen["blue"] = _level(-0.07, 0, 0)
+    facts = facts_with_hidden(seen, cubes)  # nothing lacks a support: yellow is alone on the table
+    assert {"(on-table yellow)", "(clear yellow)", "(on-table blue)"} <= facts
+    del seen["blue"]
+    assert not any("yellow" in f or "blue" in f for f in facts_with_hidden(seen, cubes))  # two unseen: unknown
+
+
+def test_boxes_are_named_by_the_best_assignment_not_greedily():
+    from perception.scene_state import name_boxes
+
+    yellow, magenta = np.zeros((20, 20), bool), np.zeros((20, 20), bool)
+    magenta[0:12, :] = True   # the upper cube, mostly inside the lower cube's box too
+    yellow[12:16, :] = True   # the lower cube's thin visible strip
+    boxes = np.array([[0, 1, 20, 11], [0, 0, 20, 16]], float)  # upper box; lower box, holding more magenta
+    # greedily the lower box would take magenta (240 pixels) and leave the upper one unnamed
+    assert name_boxes(boxes, {"yellow": yellow, "magenta": magenta}) == {0: "magenta", 1: "yellow"}
