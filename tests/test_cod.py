@@ -8,6 +8,7 @@ from perception.cod.config import CODConfig
 from perception.cod.data import MAX_BOXES, FrameSet
 from perception.cod.model import ConditionedDetector
 from perception.cod.train import CODTrainConfig, step_loss, train
+from skills.commands import Command
 from tamp.cli import main
 from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT
 
@@ -229,3 +230,50 @@ def test_boxes_are_named_by_the_best_assignment_not_greedily():
     boxes = np.array([[0, 1, 20, 11], [0, 0, 20, 16]], float)  # upper box; lower box, holding more magenta
     # greedily the lower box would take magenta (240 pixels) and leave the upper one unnamed
     assert name_boxes(boxes, {"yellow": yellow, "magenta": magenta}) == {0: "magenta", 1: "yellow"}
+
+
+def test_init_from_starts_from_the_given_weights(tmp_path):
+    frames = synthetic_frames()
+    cfg = CODTrainConfig(epochs=1, demos_per_batch=2, frames_per_demo=2, warmup_steps=1, lr=1e-12, seed=1)
+    train(frames, CODConfig(**TINY), cfg, tmp_path / "a", {}, progress=False)
+    start, _ = load_detector(tmp_path / "a")
+    train(frames, start.config, CODTrainConfig(**{**cfg.__dict__, "seed": 2}), tmp_path / "b", {}, progress=False,
+          start=start)
+    fresh = ConditionedDetector(start.config)
+    b, _ = load_detector(tmp_path / "b")
+    for (name, w), w0, wf in zip(b.state_dict().items(), start.state_dict().values(), fresh.state_dict().values()):
+        assert torch.allclose(w, w0, atol=1e-6), name  # lr ~ 0: still the start's weights
+    assert not all(torch.equal(w0, wf) for w0, wf in zip(start.state_dict().values(), fresh.state_dict().values()))
+
+
+def test_a_free_slot_command_has_every_free_slot_as_its_place():
+    from perception.cod.data import frame_labels
+    from skills.episodes import object_labels, start_episode
+    from skills.sim import make_env
+
+    env = make_env("blocks", cubes=["red", "green", "blue"], seed=0)
+    try:
+        command = start_episode(env, "blocks/red/slot", seed=4)
+        attrs = {"variation": "blocks/red/slot", "labels": object_labels(env, command)}
+        labels = dict(zip(env.object_names(), frame_labels(env, attrs)))
+        free = env.free_slots(ignore=["red"])
+        assert command.place in free and len(free) >= 3
+        assert {n for n, l in labels.items() if l == "target-place"} == set(free)
+        assert labels["red"] == "target" and {labels["green"], labels["blue"]} == {"no-target"}
+        cube_attrs = {"variation": "blocks/red/green", "labels": object_labels(env, Command("blocks", "red", "green"))}
+        assert frame_labels(env, cube_attrs) == cube_attrs["labels"]
+    finally:
+        env.close()
+
+
+def test_a_place_counts_when_it_overlaps_any_of_its_true_boxes():
+    from perception.cod.evaluate import ClassScore
+
+    score = ClassScore()
+    truths = np.array([[0, 0, 10, 10], [20, 0, 30, 10]], float)
+    score.add(np.array([20, 0, 30, 10.0]), truths, reaching=False)  # the second free slot
+    score.add(np.array([40, 0, 50, 10.0]), truths, reaching=True)   # neither
+    score.add(None, truths, reaching=True)
+    s = score.summary()
+    assert (score.tp, score.fp, score.fn, score.fp_reaching) == (1, 1, 1, 1)
+    assert s["precision@0.5"] == 0.5 and s["recall@0.5"] == 0.5 and s["iou_avg"] == 0.5

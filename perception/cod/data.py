@@ -28,6 +28,7 @@ from planner.files import write_atomic
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"  # skills.demonstrations.DEMONSTRATOR
 REACHING_PHASES = ("approach", "descend", "grasp")  # the skill's reaching part; the rest is placing
 MAX_BOXES = 16
+LABELS_VERSION = 2  # 2: every free slot is a slot command's target place (cached frames re-render)
 MIN_BOX_SIDE = 2.0  # pixels: smaller projected boxes (far out of view, clipped) are dropped
 
 
@@ -87,11 +88,23 @@ def add_episode(out: dict, env, robot: str, index: int, states, phases, attrs: d
     reaching = [PHASES.index(p) for p in REACHING_PHASES]
     for t in frame_indices(len(states), agent_frames):
         env.restore_state(states[t])
-        boxes, labels = _labelled_boxes(env.ground_truth_boxes("front"), attrs["labels"], image_size)
+        boxes, labels = _labelled_boxes(env.ground_truth_boxes("front"), frame_labels(env, attrs), image_size)
         for key, value in (("images", env.camera_image("front", depth=False)["rgb"]), ("boxes", boxes),
                            ("labels", labels), ("reaching", int(phases[t]) in reaching), ("episode", index),
                            ("variation", attrs["variation"])):
             out.setdefault(key, []).append(value)
+
+
+def frame_labels(env, attrs: dict) -> list[str]:
+    """The box labels of the env's current state: the episode's, except that a command to put a
+    cube on any free slot has every slot no other cube stands on as its target place (the
+    demonstration cannot tell which slot the expert happened to take, and any one does)."""
+    _, pick, place = attrs["variation"].split("/")
+    if place != "slot":
+        return list(attrs["labels"])
+    free = set(env.free_slots(ignore=[pick]))
+    return ["target-place" if name in free else label if not name.startswith("slot") else "no-target-place"
+            for name, label in zip(env.object_names(), attrs["labels"])]
 
 
 def _labelled_boxes(boxes: np.ndarray, labels: list[str], size: int) -> tuple[np.ndarray, np.ndarray]:
@@ -113,7 +126,7 @@ def _labelled_boxes(boxes: np.ndarray, labels: list[str], size: int) -> tuple[np
 def cached(path: Path, cache: Path, settings: dict, progress=None) -> dict[str, np.ndarray]:
     """`render_dataset(path, **settings)`, from `cache` when rendered before with the same settings."""
     key = hashlib.sha256(json.dumps({"file": str(Path(path).resolve()), "size": Path(path).stat().st_size,
-                                     "mtime": Path(path).stat().st_mtime_ns, **settings},
+                                     "mtime": Path(path).stat().st_mtime_ns, "labels": LABELS_VERSION, **settings},
                                     sort_keys=True).encode()).hexdigest()[:16]
     file = cache / f"{Path(path).stem}-{key}.npz"
     if file.exists():

@@ -1,8 +1,8 @@
 """COD evaluation with the thesis' metrics (Tables 2.1-2.4) on fresh scripted-expert rollouts.
 
 Per frame and per class (target, target-place): the top-scoring predicted box of that class is
-a true positive if its IoU with the ground-truth box of that class is >= 0.5, a false positive
-otherwise; no predicted box is a false negative. Precision@0.5 = TP / (TP + FP), Recall@0.5 =
+a true positive if its IoU with a ground-truth box of that class is >= 0.5 (a command to put a
+cube on any free slot has every free slot as a true place), a false positive otherwise; no predicted box is a false negative. Precision@0.5 = TP / (TP + FP), Recall@0.5 =
 TP / (TP + FN), IoU avg = the mean IoU of the top-scoring box with the ground truth over the
 frames where one is predicted. False positives are also counted by phase (reaching: until the
 object is lifted; placing: after).
@@ -30,14 +30,15 @@ class ClassScore:
     fp_reaching: int = 0
     fp_placing: int = 0
 
-    def add(self, predicted, truth, reaching: bool) -> None:
-        """One frame: `predicted` the top-scoring box of the class or None, `truth` its true box."""
+    def add(self, predicted, truths, reaching: bool) -> None:
+        """One frame: `predicted` the top-scoring box of the class or None, `truths` its true boxes
+        (K, 4), the best-overlapping of which counts."""
         if predicted is None:
             self.fn += 1
             return
         from skills.sim.camera import box_iou
 
-        iou = box_iou(predicted, truth)
+        iou = max(box_iou(predicted, truth) for truth in truths)
         self.ious.append(iou)
         if iou >= 0.5:
             self.tp += 1
@@ -76,7 +77,7 @@ def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, 
                 continue
             rows = np.flatnonzero(frame_labels == COD_CLASSES.index(name))
             if len(rows):
-                scores[name].add(top.get(name), frame_boxes[rows[0]], bool(phase))
+                scores[name].add(top.get(name), frame_boxes[rows], bool(phase))
     return seconds
 
 

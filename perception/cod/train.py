@@ -39,12 +39,16 @@ class CODTrainConfig:
     seed: int = 0
 
 
-def training_metadata(env: str, datasets, agent_frames_per_episode: int, frames: FrameSet, code_version: str) -> dict:
+def training_metadata(env: str, datasets, agent_frames_per_episode: int, frames: FrameSet, code_version: str,
+                      init_from: str | Path | None = None) -> dict:
     """What a COD checkpoint records about its data beside the hyper-parameters."""
-    return {"env": env, "code_version": code_version,
+    meta = {"env": env, "code_version": code_version,
             "data": {"datasets": [str(p) for p in datasets], "agent_frames_per_episode": agent_frames_per_episode,
                      "agent_frames": len(frames), "agent_episodes": int(len(np.unique(frames.episode))),
                      "demonstrations": int(len(frames.demos)), "variations": int(len(np.unique(frames.variation)))}}
+    if init_from is not None:
+        meta["init_from"] = str(init_from)
+    return meta
 
 
 def split_episodes(frames: FrameSet, cfg: CODTrainConfig) -> tuple[np.ndarray, np.ndarray]:
@@ -97,6 +101,12 @@ def command_parts(variation: str) -> tuple[str, str]:
     return pick, place
 
 
+def command_vocabulary(frames: FrameSet) -> tuple[set[str], set[str]]:
+    """(what the demonstrations' commands pick, where they place)."""
+    parts = [command_parts(v) for v in np.unique(frames.demo_variation)]
+    return {p for p, _ in parts}, {q for _, q in parts}
+
+
 def step_loss(model: ConditionedDetector, frames: FrameSet, groups, extra_demos=()) -> torch.Tensor:
     """Detection losses of a batch of groups, plus the auxiliary command loss of its demonstrations
     and of `extra_demos` (more demonstration indices: embedding a clip is cheap next to detecting,
@@ -130,17 +140,19 @@ def validation_loss(model, frames: FrameSet, indices: np.ndarray, cfg: CODTrainC
 
 
 def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: Path, metadata: dict,
-          resume: bool = True, progress: bool = True) -> dict:
-    """Train on `frames`, writing the best model to `out_dir`; returns the summary."""
+          resume: bool = True, progress: bool = True, start: ConditionedDetector | None = None) -> dict:
+    """Train on `frames`, writing the best model to `out_dir`; returns the summary. `start` (a
+    detector of config `model_cfg`) gives the initial weights of a run that is not resumed."""
     from tqdm import tqdm
 
     out = Path(out_dir)
     torch.manual_seed(cfg.seed)
     if not model_cfg.picks:  # the command vocabulary of the auxiliary heads, from the data
-        parts = [command_parts(v) for v in np.unique(frames.demo_variation)]
-        model_cfg = replace(model_cfg, picks=tuple(sorted({p for p, _ in parts})),
-                            places=tuple(sorted({q for _, q in parts})))
+        picks, places = command_vocabulary(frames)
+        model_cfg = replace(model_cfg, picks=tuple(sorted(picks)), places=tuple(sorted(places)))
     model = ConditionedDetector(model_cfg)
+    if start is not None:
+        model.load_state_dict(start.state_dict())
     train_idx, val_idx = split_episodes(frames, cfg)
     train_demos = np.flatnonzero(~np.isin(frames.demo_variation, cfg.holdout_variations))
     batches = math.ceil(len(make_groups(frames, train_idx, cfg.frames_per_demo, np.random.default_rng(0)))

@@ -97,10 +97,10 @@ class TabletopBlocks(TabletopEnv):
             return on_table(pos) and self.slot_of(pos) == place
         return rests_on(pos, self.object_pose(place)[0])
 
-    def free_slots(self) -> list[str]:
-        """Slots with no cube standing on the table inside them."""
+    def free_slots(self, ignore=()) -> list[str]:
+        """Slots with no cube (other than those in `ignore`) standing on the table inside them."""
         taken = {self.slot_of(self.object_pose(c)[0]) for c in self.cubes
-                 if self.object_pose(c)[0][2] < TABLE_TOP_Z + 3 * CUBE_HALF}
+                 if c not in ignore and self.object_pose(c)[0][2] < TABLE_TOP_Z + 3 * CUBE_HALF}
         return [s for s in SLOT_NAMES if s not in taken]
 
     def cube_positions(self) -> dict[str, np.ndarray]:

@@ -31,6 +31,8 @@ def add_parser(sub) -> None:
                    help="comma-separated variation keys validated on and never trained on (default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
     p.add_argument("--cache", type=Path, default=Path("runs/cod-frames"), help="rendered frames, per dataset")
+    p.add_argument("--init-from", type=Path, default=None, metavar="DIR",
+                   help="start from this detector's weights and architecture, e.g. to train on relabelled or more data")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
     add_verbose(p)
     p.set_defaults(run=run)
@@ -38,14 +40,23 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     from perception.cod import data
+    from perception.cod.checkpoint import load_detector
     from perception.cod.config import CODConfig
-    from perception.cod.train import CODTrainConfig, train, training_metadata
+    from perception.cod.train import CODTrainConfig, command_vocabulary, train, training_metadata
     from tamp import __version__
     from tqdm import tqdm
 
     apply_verbose(args)
     episodes = data.check_datasets(args.data, args.env)
     model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size)
+    start = None
+    if args.init_from is not None:  # checked before any rendering
+        start, _ = load_detector(args.init_from, args.env)
+        ours = (model_cfg.variant, model_cfg.width, model_cfg.image_size)
+        theirs = (start.config.variant, start.config.width, start.config.image_size)
+        if ours != theirs:
+            raise UsageError(f"--init-from {args.init_from}: variant, width, image size {theirs}, not {ours}")
+        model_cfg = start.config
     holdout = [v for v in args.holdout_variations.split(",") if v]
     with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
         frames = data.load(args.data, args.env, args.cache, model_cfg.image_size, args.agent_frames,
@@ -53,11 +64,16 @@ def run(args) -> int:
     unknown = sorted(set(holdout) - set(frames.variation))
     if unknown:
         raise UsageError(f"--holdout-variations: {unknown[0]} is not a variation of the data")
+    if start is not None:
+        picks, places = command_vocabulary(frames)
+        unknown = sorted(picks - set(model_cfg.picks) | places - set(model_cfg.places))
+        if unknown:
+            raise UsageError(f"--init-from {args.init_from}: its command heads do not know {unknown[0]!r}")
     print(f"{len(frames)} agent frames of {len(set(frames.episode))} episodes, {len(frames.demos)} demonstrations, "
           f"{len(set(frames.variation))} variations")
     cfg = CODTrainConfig(epochs=args.epochs, lr=args.lr, holdout_variations=holdout, seed=args.seed)
-    metadata = training_metadata(args.env, args.data, args.agent_frames, frames, __version__)
-    summary = train(frames, model_cfg, cfg, args.out, metadata, resume=not args.no_resume)
+    metadata = training_metadata(args.env, args.data, args.agent_frames, frames, __version__, args.init_from)
+    summary = train(frames, model_cfg, cfg, args.out, metadata, resume=not args.no_resume, start=start)
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
     return SUCCESS
