@@ -55,9 +55,11 @@ def _collect_one(job: tuple) -> tuple[int, bool, int]:
 def collect(out: Path, args: dict, variations: list[str], episodes: int, workers: int, seed: int,
             progress: bool = True) -> dict:
     """Collect the missing episodes of `out` and assemble it; returns counts for the caller to print."""
+    settings = {"env_args": args, "variations": variations, "episodes": episodes, "seed": seed}
     if out.exists():
+        dataset.check_finished(out, settings)
         return {"written": 0, "skipped": episodes, "path": str(out), "already": True}
-    dataset.claim_parts(out, {"env_args": args, "variations": variations, "episodes": episodes, "seed": seed})
+    dataset.claim_parts(out, settings)
     done = dataset.finished_parts(out)
     jobs = [(str(out), i, variations[i % len(variations)], episode_seed(seed, i))
             for i in range(episodes) if i not in done]
@@ -77,5 +79,5 @@ def collect(out: Path, args: dict, variations: list[str], episodes: int, workers
         bar.close()
         if workers > 1:
             pool.terminate()
-    dataset.assemble(out, episodes, args)
+    dataset.assemble(out, episodes, args, settings)
     return {"written": len(jobs), "skipped": len(done), "successes": successes, "path": str(out)}

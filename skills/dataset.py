@@ -74,19 +74,38 @@ def write_part(out: Path, index: int, episode, seed: int, sim_errors: int = 0) -
     return final
 
 
+def _changed(earlier: dict, settings: dict) -> list[str]:
+    """The keys of `settings` whose values differ from `earlier`'s (compared as JSON)."""
+    return sorted(k for k in settings if earlier.get(k) != json.loads(json.dumps(settings[k])))
+
+
 def claim_parts(out: Path, settings: dict) -> None:
     """Record the settings of a collection in its parts folder, or check that a resumed run uses the same."""
     folder = parts_dir(out)
     folder.mkdir(parents=True, exist_ok=True)
     path = folder / "settings.json"
     if path.exists():
-        earlier = json.loads(path.read_text())
-        if earlier != json.loads(json.dumps(settings)):
-            changed = sorted(k for k in settings if earlier.get(k) != json.loads(json.dumps(settings[k])))
+        changed = _changed(json.loads(path.read_text()), settings)
+        if changed:
             raise DatasetError(f"{folder}: started with other settings ({', '.join(changed)} differ); "
                                "rerun with the same options or remove the folder")
         return
     write_atomic(path, json.dumps(settings, indent=1))
+
+
+def check_finished(out: Path, settings: dict) -> None:
+    """DatasetError unless `out` is a finished dataset collected with `settings` (datasets written
+    before the settings were stored are checked on their env settings and episode count)."""
+    if Path(out).is_dir():
+        raise DatasetError(f"{out}: a folder, not a dataset file")
+    with open_dataset(out) as f:
+        stored = f["data"].attrs.get("settings")
+        earlier = json.loads(stored) if stored is not None else {
+            "env_args": json.loads(f["data"].attrs["env_args"]), "episodes": int(f["data"].attrs["episodes"])}
+    changed = _changed(earlier, {k: v for k, v in settings.items() if k in earlier})
+    if changed:
+        raise DatasetError(f"{out}: a finished dataset collected with other settings ({', '.join(changed)} differ); "
+                           "choose another --out or remove it")
 
 
 def finished_parts(out: Path) -> set[int]:
@@ -110,8 +129,9 @@ def finished_parts(out: Path) -> set[int]:
     return done
 
 
-def assemble(out: Path, count: int, env_args: dict) -> Path:
-    """Merge the `count` parts into `out` (atomically) and remove the parts folder."""
+def assemble(out: Path, count: int, env_args: dict, settings: dict | None = None) -> Path:
+    """Merge the `count` parts into `out` (atomically, recording the collection's `settings`) and
+    remove the parts folder."""
     folder = parts_dir(out)
     masks: dict[str, list[str]] = {}
     total = 0
@@ -124,6 +144,8 @@ def assemble(out: Path, count: int, env_args: dict) -> Path:
                 total += int(part[name].attrs["num_samples"])
                 masks.setdefault(part[name].attrs["variation"], []).append(name)
         data.attrs.update(env_args=json.dumps(env_args), total=total, episodes=count, format=FORMAT)
+        if settings is not None:
+            data.attrs["settings"] = json.dumps(settings)
         for variation, names in masks.items():
             f.create_dataset(f"mask/{variation.replace('/', '.')}", data=np.array(names, dtype="S"))
     shutil.rmtree(folder)

@@ -78,6 +78,12 @@ def test_collection_killed_midway_resumes_and_reads_back_whole(tmp_path):
         assert (ep["attrs"]["seed"] - (3 * 1_000_003 + i)) % RETRY_SEED_STRIDE == 0
     again = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
     assert again.returncode == 0 and "nothing to do" in again.stdout
+    for option, value, changed in (("--robot", "ur5e", "env_args"), ("--seed", "4", "seed")):
+        i = cmd.index(option) + 1
+        done = subprocess.run(cmd[:i] + [value] + cmd[i + 1:], capture_output=True, text=True, timeout=60)
+        assert done.returncode == 36, done.stderr
+        assert f"a finished dataset collected with other settings ({changed} differ)" in done.stderr
+    assert dataset.summary(out)["episodes"] == 4  # untouched
 
 
 def test_resuming_with_other_settings_is_refused(tmp_path):
@@ -93,8 +99,9 @@ def test_resuming_with_other_settings_is_refused(tmp_path):
 @pytest.mark.parametrize("argv,code,message", [
     (["collect", "info", "missing.hdf5"], 36, "no such dataset"),
     (["collect", "info", "{junk}"], 36, "not a readable HDF5 file"),
-    (["collect", "--env", "pick-place", "--variations", "17", "--out", "x.hdf5"], 31, "unknown variation"),
-    (["collect", "--cubes", "red,pink,blue", "--out", "x.hdf5"], 31, "distinct cubes named by colour"),
+    (["collect", "--env", "pick-place", "--variations", "17", "--out", "x.hdf5"], 2, "unknown variation"),
+    (["collect", "--cubes", "red,pink,blue", "--out", "x.hdf5"], 2, "distinct cubes named by colour"),
+    (["collect", "--episodes", "2", "--no-render", "--out", "."], 36, "a folder, not a dataset file"),
     (["collect", "--episodes", "0", "--out", "x.hdf5"], 2, "finite number > 0"),
 ])
 def test_collect_bad_input_is_one_line_and_a_distinct_exit_code(tmp_path, argv, code, message):
@@ -104,7 +111,7 @@ def test_collect_bad_input_is_one_line_and_a_distinct_exit_code(tmp_path, argv, 
     done = subprocess.run(TAMP + argv, capture_output=True, text=True, cwd=tmp_path, timeout=120)
     assert done.returncode == code
     assert message in done.stderr
-    if code != 2:
+    if "finite number" not in message:  # argparse's own errors print the usage first
         lines = [line for line in done.stderr.splitlines() if line.startswith("tamp ")]
         assert len(lines) == 1 and "Traceback" not in done.stderr
     assert not (tmp_path / "x.hdf5").exists()
