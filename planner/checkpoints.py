@@ -1,6 +1,12 @@
 """Model checkpoints: a folder with `config.json` (format tag, every hyper-parameter, provenance)
 and `model.safetensors` (the weights). No pickles: loading is safe for files from strangers.
 
+The pair is replaced so that a reader, even after a kill mid-write, finds the old pair or the new
+one: the new weights go to `model.next.safetensors`, then `config.json` (naming the weights'
+SHA-256) replaces the old one, then the weights take their name; a reader uses whichever weights
+file has the hash config.json names (checkpoints written before the hash was recorded load as
+they are).
+
 Every way such a folder can be wrong (missing, not a folder, corrupt JSON, another format,
 corrupt weights, weights that do not fit the config) raises CheckpointError with one line
 naming the file and the problem. Each model family (STRIPS-HGN, COD) wraps these with its format
@@ -8,22 +14,51 @@ tag and model class.
 """
 from __future__ import annotations
 
+import hashlib
 import json
+import os
 from pathlib import Path
 
 from planner.errors import CheckpointError
 from planner.files import atomic_path, write_atomic
 
 
+WEIGHTS, NEXT_WEIGHTS = "model.safetensors", "model.next.safetensors"
+
+
 def write_checkpoint(out_dir: str | Path, model, config: dict) -> None:
-    """Write `model`'s weights and `config` into `out_dir` (each file atomically; weights first)."""
+    """Write `model`'s weights and `config` (plus the weights' `weights_sha256`) into `out_dir`,
+    replacing an earlier pair as the module docstring says."""
     from safetensors.torch import save_file
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    with atomic_path(out / "model.safetensors") as tmp:
+    with atomic_path(out / NEXT_WEIGHTS) as tmp:
         save_file({k: v.detach().contiguous() for k, v in model.state_dict().items()}, str(tmp))
-    write_atomic(out / "config.json", json.dumps(config, indent=2) + "\n")
+    write_atomic(out / "config.json", json.dumps({**config, "weights_sha256": _sha256(out / NEXT_WEIGHTS)},
+                                                 indent=2) + "\n")
+    os.replace(out / NEXT_WEIGHTS, out / WEIGHTS)
+
+
+def _sha256(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def weights_file(path: Path) -> Path:
+    """The weights that belong to `path`/config.json (see the module docstring)."""
+    try:
+        expected = json.loads((path / "config.json").read_text()).get("weights_sha256")
+    except (OSError, ValueError, AttributeError):
+        expected = None
+    if expected is None:
+        return path / WEIGHTS
+    for name in (WEIGHTS, NEXT_WEIGHTS):
+        if (path / name).exists() and _sha256(path / name) == expected:
+            return path / name
+    if not (path / WEIGHTS).exists():
+        return path / WEIGHTS  # reported as missing
+    raise CheckpointError(f"{WEIGHTS} is not the one config.json names (its SHA-256 differs): "
+                          "replaced by hand, or damaged", str(path / WEIGHTS))
 
 
 def read_checkpoint_config(path: str | Path, fmt: str, what: str) -> dict:
@@ -50,7 +85,7 @@ def load_weights(model, path: str | Path):
     from safetensors import SafetensorError
     from safetensors.torch import load_file
 
-    weights = Path(path) / "model.safetensors"
+    weights = weights_file(Path(path))
     if not weights.exists():
         raise CheckpointError("model.safetensors missing", str(path))
     try:

@@ -184,6 +184,41 @@ def test_checkpoint_files_are_written_with_the_same_permissions(tmp_path):
     assert modes["model.safetensors"] == modes["config.json"]
 
 
+def test_a_kill_between_the_checkpoint_files_leaves_a_matching_pair(tmp_path, monkeypatch):
+    """Killed after the new config.json but before the new weights take their name, the folder
+    loads as the new pair; a weights file swapped in by hand is refused, not mixed."""
+    import os
+
+    import torch
+
+    import planner.checkpoints as ckpt
+
+    replace = os.replace
+    old, new = torch.nn.Linear(2, 2), torch.nn.Linear(2, 2)
+    ckpt.write_checkpoint(tmp_path / "m", old, {"format": "x", "round": 1})
+
+    calls = []
+
+    def killed_at_the_third(*args):  # weights.next, then config.json, then the weights' rename
+        calls.append(args)
+        if len(calls) == 3:
+            raise KeyboardInterrupt
+        replace(*args)
+
+    monkeypatch.setattr(os, "replace", killed_at_the_third)
+    with pytest.raises(KeyboardInterrupt):
+        ckpt.write_checkpoint(tmp_path / "m", new, {"format": "x", "round": 2})
+    monkeypatch.undo()
+    assert ckpt.read_checkpoint_config(tmp_path / "m", "x", "test")["round"] == 2
+    loaded = ckpt.load_weights(torch.nn.Linear(2, 2), tmp_path / "m")
+    assert torch.equal(loaded.weight, new.weight)
+    ckpt.write_checkpoint(tmp_path / "other", torch.nn.Linear(2, 2), {"format": "x"})
+    os.replace(tmp_path / "other" / "model.safetensors", tmp_path / "m" / "model.safetensors")
+    (tmp_path / "m" / "model.next.safetensors").unlink()
+    with pytest.raises(ckpt.CheckpointError, match="not the one config.json names"):
+        ckpt.load_weights(torch.nn.Linear(2, 2), tmp_path / "m")
+
+
 BAD = Path(__file__).parent / "data" / "bad"
 BLOCKS_DOMAIN = Path(__file__).parent.parent / "domains" / "blocksworld" / "domain.pddl"
 
