@@ -26,6 +26,7 @@ from pddl.requirements import Requirements
 
 from planner.errors import PlanningInputError, PlanningWarning, UnsupportedFeatureError
 from planner.pddl_check import check_domain, check_problem
+from planner.pddl_lenient import lenient_domain, root_type_untyped
 from planner.task import Task
 
 SUPPORTED_REQUIREMENTS = {Requirements.STRIPS, Requirements.TYPING, Requirements.NEG_PRECONDITION,
@@ -68,7 +69,9 @@ def _parse(path: str | Path, kind: str):
     text = text.lower()
     declared = ":numeric-fluents" in text
     if kind == "domain":
-        text = _allow_cost_functions(text)
+        text = _allow_cost_functions(lenient_domain(text, str(path)))
+    else:
+        text = root_type_untyped(text)
     try:
         return _parser(kind)(text), declared, text
     except RecursionError:
@@ -141,7 +144,9 @@ def load_task(domain_file: str | Path, problem_file: str | Path) -> Task:
 
 
 def _check_requirements(reqs, file) -> None:
-    bad = sorted(str(r) for r in reqs if r not in SUPPORTED_REQUIREMENTS)
+    """UnsupportedFeatureError for a requirement outside the supported ones; `:adl` passes, as it
+    names a bundle: a construct beyond STRIPS is refused where it is used (in flattening)."""
+    bad = sorted(str(r) for r in reqs if r not in SUPPORTED_REQUIREMENTS | {Requirements.ADL})
     if bad:
         raise UnsupportedFeatureError(f"unsupported requirement {' '.join(bad)} "
                                       f"(supported: :strips :typing :negative-preconditions "

@@ -298,3 +298,18 @@ def test_values_with_no_meaning_are_refused_by_the_parser(capsys, tmp_path, argv
         main([str(a).replace("{tmp}", str(tmp_path)) for a in argv])
     assert exit_.value.code == exitcodes.USAGE and message in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
+
+
+IPC = Path(__file__).parent / "data" / "ipc"
+
+
+@pytest.mark.parametrize("domain, cost, warning", [
+    ("storage", 3, "type 'area' is declared twice (parents 'object' and 'surface'); using 'surface'"),
+    ("tidybot-opt11-strips", 4, "the root type 'object' is declared as a type; ignored"),
+    ("floortile-opt11-strips", 38, "the total-cost function is used without :action-costs among the requirements; assuming it"),
+    ("data-network-opt18-strips", 105, None),
+])
+def test_ipc_domains_fast_downward_accepts_are_solved_at_its_optimal_cost(capsys, domain, cost, warning):
+    code, out, err = run(capsys, "plan", IPC / domain / "domain.pddl", IPC / domain / "p01.pddl", "--json")
+    assert code == exitcodes.SUCCESS and json.loads(out)["plan_cost"] == cost
+    assert err == (f"tamp plan: warning: {IPC / domain / 'domain.pddl'}: {warning}\n" if warning else ""), err

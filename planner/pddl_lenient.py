@@ -1,0 +1,102 @@
+"""A pre-pass over a domain's text that accepts what Fast Downward accepts and the `pddl` package
+does not, each fix announced by one PlanningWarning (line numbers stay as written):
+
+- a type declared twice in `(:types ...)` (IPC storage: `area - object ... area crate - surface`)
+  keeps its most specific parent (one other than `object`);
+- the root type `object` declared as a type (IPC tidybot) is dropped from the list;
+- a `total-cost` function without `:action-costs` among the requirements (IPC floortile) gets
+  the requirement.
+
+And, silently (valid PDDL that `pddl` 0.5 refuses): a parameter, constant or object typed
+`- object` is written untyped, which means the same (`root_type_untyped`, for problems too).
+
+(`:adl` is accepted by `planner.pddl` itself, which judges it by the constructs a domain uses.)
+"""
+from __future__ import annotations
+
+import re
+import warnings
+
+from planner.errors import PlanningWarning
+
+ROOT_TYPE = "object"
+
+
+def lenient_domain(text: str, file: str) -> str:
+    """`text` (lower-cased domain) with the fixes above applied."""
+    text = _fix_types(text, file)
+    return root_type_untyped(_add_action_costs(text, file))
+
+
+def root_type_untyped(text: str) -> str:
+    """`text` with each `- object` outside the `(:types ...)` section blanked (same length)."""
+    span = _section(_strip_comments(text), ":types") or (0, 0)
+    blank = lambda m: " " * len(m.group(0))
+    pattern = r"-\s*object(?![\w-])"
+    return re.sub(pattern, blank, text[:span[0]]) + text[span[0]:span[1]] + re.sub(pattern, blank, text[span[1]:])
+
+
+def _section(text: str, keyword: str) -> tuple[int, int] | None:
+    """(start, end) of the parenthesised section opened by `(keyword`, or None."""
+    m = re.search(r"\(\s*" + re.escape(keyword) + r"(?![\w-])", text)
+    if m is None:
+        return None
+    depth = 0
+    for i in range(m.start(), len(text)):
+        depth += {"(": 1, ")": -1}.get(text[i], 0)
+        if depth == 0:
+            return m.start(), i + 1
+    return None
+
+
+def _strip_comments(text: str) -> str:
+    return re.sub(r";[^\n]*", lambda m: " " * len(m.group(0)), text)
+
+
+def _fix_types(text: str, file: str) -> str:
+    span = _section(_strip_comments(text), ":types")
+    if span is None:
+        return text
+    body = _strip_comments(text)[span[0]:span[1]]
+    tokens = body.strip()[1:-1].split()[1:]  # drop "(" ")" and ":types"
+    if "(" in body[1:-1] or ")" in body[1:-1]:
+        return text  # `either` in a type list: left to the parser
+    declared: list[tuple[str, str]] = []  # (name, parent) in order
+    pending: list[str] = []
+    i = 0
+    while i < len(tokens):
+        if tokens[i] == "-" and i + 1 < len(tokens):
+            declared += [(n, tokens[i + 1]) for n in pending]
+            pending, i = [], i + 2
+        else:
+            pending.append(tokens[i])
+            i += 1
+    declared += [(n, ROOT_TYPE) for n in pending]
+    parents: dict[str, str] = {}
+    for name, parent in declared:
+        if name == ROOT_TYPE:
+            warnings.warn(PlanningWarning(f"{file}: the root type 'object' is declared as a type; ignored"))
+        elif name in parents and parents[name] != parent:
+            keep = parent if parent != ROOT_TYPE else parents[name]
+            warnings.warn(PlanningWarning(f"{file}: type '{name}' is declared twice (parents '{parents[name]}' and "
+                                          f"'{parent}'); using '{keep}'"))
+            parents[name] = keep
+        else:
+            parents.setdefault(name, parent)
+    if len(parents) == len(declared):
+        return text
+    rebuilt = "(:types " + " ".join(f"{n} - {p}" for n, p in parents.items()) + ")"
+    rebuilt += "\n" * body.count("\n")  # later lines keep their numbers
+    return text[:span[0]] + rebuilt + text[span[1]:]
+
+
+def _add_action_costs(text: str, file: str) -> str:
+    if "total-cost" not in _strip_comments(text) or ":action-costs" in text:
+        return text
+    span = _section(_strip_comments(text), ":requirements")
+    warnings.warn(PlanningWarning(f"{file}: the total-cost function is used without :action-costs among the "
+                                  "requirements; assuming it"))
+    if span is None:  # no requirements section: add one after the domain's name
+        m = re.search(r"\(\s*domain\s+[^\s()]+\s*\)", text)
+        return text[:m.end()] + " (:requirements :action-costs)" + text[m.end():] if m else text
+    return text[:span[1] - 1] + " :action-costs" + text[span[1] - 1:]
