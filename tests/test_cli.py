@@ -313,3 +313,13 @@ def test_ipc_domains_fast_downward_accepts_are_solved_at_its_optimal_cost(capsys
     code, out, err = run(capsys, "plan", IPC / domain / "domain.pddl", IPC / domain / "p01.pddl", "--json")
     assert code == exitcodes.SUCCESS and json.loads(out)["plan_cost"] == cost
     assert err == (f"tamp plan: warning: {IPC / domain / 'domain.pddl'}: {warning}\n" if warning else ""), err
+
+
+def test_the_time_limit_holds_while_parsing_and_grounding(capsys, tmp_path):
+    big = tmp_path / "big.pddl"
+    goal = " ".join("(on-table a)" for _ in range(100_000))  # 1.3 MB: seconds to parse
+    big.write_text((BAD / "problem.pddl").read_text().replace("(:goal (and (on a b) (on b c)))", f"(:goal (and {goal}))"))
+    code, out, _ = run(capsys, "plan", BLOCKS_DOMAIN, big, "--time-limit", "0.3", "--json")
+    r = json.loads(out)
+    assert code == exitcodes.OUT_OF_TIME and r["status"] == "timeout" and r["task"] is None
+    assert 0.3 <= r["total_time"] < 1.0

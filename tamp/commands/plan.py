@@ -2,7 +2,9 @@
 from __future__ import annotations
 
 import json
+import signal
 import time
+from contextlib import contextmanager
 from pathlib import Path
 
 from tamp.arguments import (add_heuristic_arguments, add_search_arguments, add_subcommand, heuristic_options,
@@ -37,8 +39,12 @@ def run(args) -> int:
 
     t0 = time.perf_counter()
     options, weight = heuristic_options(args), search_weight(args)  # usage errors before any work
-    task = load_task(args.domain, args.problem)
-    evaluator = make_heuristic(args.heuristic, task, **options)
+    try:
+        with alarm(args.time_limit):  # the search checks the limit itself; parsing and grounding cannot
+            task = load_task(args.domain, args.problem)
+            evaluator = make_heuristic(args.heuristic, task, **options)
+    except TimeLimitReached:
+        return _timed_out_before_search(args, time.perf_counter() - t0)
     result = search(task, evaluator, args.search, weight=weight, time_limit=args.time_limit,
                     memory_limit_mb=args.memory_limit, heuristic_name=args.heuristic, start_time=t0)
     if args.plan_file and result.solved:
@@ -52,6 +58,43 @@ def run(args) -> int:
         if result.initial_h is not None:
             print(f"Initial heuristic value for {args.heuristic}: {format_h(result.initial_h)}")
         print("\n".join(result.plan))
+        print("\n".join(result.fd_lines()))
+    return EXIT_OF_STATUS[result.status]
+
+
+class TimeLimitReached(BaseException):
+    """Raised by `alarm`; a BaseException, so that no parser's `except Exception` turns it into a
+    parse error."""
+
+
+@contextmanager
+def alarm(seconds: float | None):
+    """Raise TimeLimitReached in the main thread once `seconds` (None: never) have passed inside."""
+    if seconds is None:
+        yield
+        return
+
+    def expired(signum, frame):
+        raise TimeLimitReached
+
+    previous = signal.signal(signal.SIGALRM, expired)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _timed_out_before_search(args, seconds: float) -> int:
+    """Report a time-out during parsing, grounding or heuristic set-up, as a search time-out is."""
+    from planner.search import SearchResult
+
+    result = SearchResult("timeout", total_time=seconds, heuristic=args.heuristic, algorithm=args.search)
+    if args.json:
+        print(json.dumps({**result.to_json(), "task": None}))
+    else:
+        print(f"Time limit reached while parsing and grounding ({seconds:.1f} s).")
         print("\n".join(result.fd_lines()))
     return EXIT_OF_STATUS[result.status]
 
