@@ -8,7 +8,8 @@ does not, each fix announced by one PlanningWarning (line numbers stay as writte
   the requirement.
 
 And, silently (valid PDDL that `pddl` 0.5 refuses): a parameter, constant or object typed
-`- object` is written untyped, which means the same (`root_type_untyped`, for problems too).
+`- object` is written untyped, which means the same (`root_type_untyped`, for problems too); an
+action without `:precondition` or `:effect` gets an empty one, `(and)`.
 
 (`:adl` is accepted by `planner.pddl` itself, which judges it by the constructs a domain uses.)
 """
@@ -25,7 +26,26 @@ ROOT_TYPE = "object"
 def lenient_domain(text: str, file: str) -> str:
     """`text` (lower-cased domain) with the fixes above applied."""
     text = _fix_types(text, file)
-    return root_type_untyped(_add_action_costs(text, file))
+    return _complete_actions(root_type_untyped(_add_action_costs(text, file)))
+
+
+def _complete_actions(text: str) -> str:
+    """Each `(:action ...)` with an empty `:precondition (and)` / `:effect (and)` where it has none."""
+    out, start = [], 0
+    for m in re.finditer(r"\(\s*:action(?![\w-])", text):
+        span = _section(_strip_comments(text[m.start():]), ":action")
+        if span is None or m.start() < start:
+            continue
+        body = text[m.start():m.start() + span[1]]
+        bare = _strip_comments(body)
+        if ":effect" not in bare:
+            body = body[:-1] + " :effect (and))"
+        if ":precondition" not in bare:
+            at = _strip_comments(body).index(":effect")
+            body = body[:at] + ":precondition (and) " + body[at:]
+        out.append(text[start:m.start()] + body)
+        start = m.start() + span[1]
+    return "".join(out) + text[start:]
 
 
 def root_type_untyped(text: str) -> str:

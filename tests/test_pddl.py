@@ -109,3 +109,15 @@ def test_unreachable_goal_is_kept_as_a_fact(tmp_path):
     prob = _write(tmp_path, "p.pddl", PROBLEM_OK.replace("(:init (p o))", "(:init)"))
     task = load_task(dom, prob)
     assert task.n_ops == 0 and [task.facts[i] for i in task.goal] == ["(q o)"]
+
+
+def test_actions_without_precondition_or_effect_ground(tmp_path):
+    dom = _write(tmp_path, "d.pddl", """(define (domain d) (:requirements :strips) (:predicates (p) (q))
+      ; an action with no effect, one with no precondition (both valid PDDL)
+      (:action idle :parameters () :precondition (p))
+      (:action make-q :parameters () :effect (q)))""")
+    prob = _write(tmp_path, "p.pddl", "(define (problem t) (:domain d) (:init (p)) (:goal (q)))")
+    task = load_task(dom, prob)
+    ops = task.op_index()
+    assert sorted(ops) == ["(idle)", "(make-q)"]
+    assert len(task.pre(ops["(make-q)"])) == 0 and len(task.add(ops["(idle)"])) == len(task.delete(ops["(idle)"])) == 0
