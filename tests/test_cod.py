@@ -277,3 +277,20 @@ def test_a_place_counts_when_it_overlaps_any_of_its_true_boxes():
     s = score.summary()
     assert (score.tp, score.fp, score.fn, score.fp_reaching) == (1, 1, 1, 1)
     assert s["precision@0.5"] == 0.5 and s["recall@0.5"] == 0.5 and s["iou_avg"] == 0.5
+
+
+def test_eval_cod_prints_the_documented_keys_and_draws_the_first_episode(trained_tiny, tmp_path, capsys):
+    import json
+
+    import imageio.v2 as imageio
+
+    model, _, _ = trained_tiny
+    save_detector(model, tmp_path / "cod", {"env": "blocks"})
+    assert main(["eval-cod", "--model", str(tmp_path / "cod"), "--env", "blocks", "--episodes", "1",
+                 "--frames", "2", "--json", "--image", str(tmp_path / "sheet.png")]) == 0
+    result = json.loads(capsys.readouterr().out)
+    for name in ("target", "target-place"):
+        assert {"precision@0.5", "recall@0.5", "iou_avg"} <= set(result[name])
+        assert result[name]["frames"] == 2  # each frame holds one target and at least one place
+    assert result["ms_per_frame"] > 0 and result["frames"] == 2
+    assert imageio.imread(tmp_path / "sheet.png").shape == (2 * 192, 4 * 192, 3)  # 4 demo frames; 2 frames

@@ -63,27 +63,30 @@ def top_boxes(detection: dict, classes) -> dict[str, np.ndarray]:
     return out
 
 
-def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, scores: dict) -> float:
-    """Detect on agent frames (N, S, S, 3) uint8 and add each frame to `scores`; seconds spent detecting."""
+def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, scores: dict) -> tuple[float, list]:
+    """Detect on agent frames (N, S, S, 3) uint8 and add each frame to `scores`; (seconds spent
+    detecting, each frame's top box per class)."""
     classes = model.config.classes
     start = time.perf_counter()
     detections = [model.detect(torch.from_numpy(img).permute(2, 0, 1)[None].float() / 255, embedding)[0]
                   for img in images]
     seconds = time.perf_counter() - start
-    for det, frame_boxes, frame_labels, phase in zip(detections, boxes, labels, reaching):
-        top = top_boxes(det, classes)
+    tops = [top_boxes(det, classes) for det in detections]
+    for top, frame_boxes, frame_labels, phase in zip(tops, boxes, labels, reaching):
         for name in SCORED:
             if name not in classes:
                 continue
             rows = np.flatnonzero(frame_labels == COD_CLASSES.index(name))
             if len(rows):
                 scores[name].add(top.get(name), frame_boxes[rows], bool(phase))
-    return seconds
+    return seconds, tops
 
 
-def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int = 8, progress=None) -> dict:
+def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int = 8, progress=None,
+             samples: list | None = None) -> dict:
     """Fresh episodes (seeds from `seed`, scenes unseen in training), each scored against a fresh
-    demonstration of its command; per class metrics, ms per frame and per demo embedding."""
+    demonstration of its command; per class metrics, ms per frame and per demo embedding. The
+    first episode's demonstration clip, frames and top boxes are appended to `samples` (a list)."""
     from perception.cod.data import AGENT_ROBOT, add_episode
     from skills.commands import variations
     from skills.demonstrations import demonstrate
@@ -115,8 +118,11 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
             with torch.inference_mode():
                 embedding = model.embed_demo(torch.from_numpy(clip).permute(0, 3, 1, 2)[None].float() / 255)[0]
             embed_s += time.perf_counter() - start
-            detect_s += score_frames(model, np.asarray(out["images"]), out["boxes"], np.asarray(out["labels"]),
-                                     out["reaching"], embedding, scores)
+            seconds, tops = score_frames(model, np.asarray(out["images"]), out["boxes"], np.asarray(out["labels"]),
+                                         out["reaching"], embedding, scores)
+            detect_s += seconds
+            if samples is not None and i == 0:
+                samples.append({"variation": variation, "demo": clip, "frames": out["images"], "top": tops})
             frames += len(out["images"])
             if progress:
                 progress(1)
@@ -127,6 +133,23 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
     result.update(ms_per_frame=1000 * detect_s / max(frames, 1), ms_per_demo_embedding=1000 * embed_s / max(episodes, 1),
                   episodes=episodes, frames=frames, env=env_name, seed=seed)
     return result
+
+
+def sample_sheet(sample: dict, size: int = 192) -> np.ndarray:
+    """One image: the demonstration's frames on the first row, the agent frames with their top
+    target and target-place boxes below (2 rows), each resized to `size` pixels."""
+    from skills.replay import draw_boxes, resize
+
+    demo = [resize(f, size) for f in sample["demo"]]
+    shots = []
+    for image, top in zip(sample["frames"], sample["top"]):
+        scale = size / image.shape[0]
+        names = [n for n in SCORED if n in top]
+        shots.append(draw_boxes(resize(image, size), [top[n] * scale for n in names], names))
+    per_row = max(len(demo), (len(shots) + 1) // 2)
+    blank = np.zeros((size, size, 3), np.uint8)
+    rows = [demo] + [shots[i:i + per_row] for i in range(0, len(shots), per_row)]
+    return np.vstack([np.hstack(r + [blank] * (per_row - len(r))) for r in rows])
 
 
 def _cube_set(rng: random.Random) -> list[str]:

@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import add_subcommand, add_verbose, apply_verbose, positive
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive
 from tamp.exitcodes import SUCCESS
 
 
@@ -20,6 +20,8 @@ def add_parser(sub) -> None:
     p.add_argument("--episodes", type=positive(int), default=20, help="rollouts")
     p.add_argument("--seed", type=int, default=1, help="seed of scenes, commands and demonstrations")
     p.add_argument("--frames", type=positive(int), default=8, help="frames scored per episode")
+    p.add_argument("--image", type=Path, default=None, metavar="OUT.png",
+                   help="draw the first episode: its demonstration, then its frames with the top boxes")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_verbose(p)
     p.set_defaults(run=run)
@@ -31,10 +33,21 @@ def run(args) -> int:
     from perception.cod.checkpoint import load_detector
     from perception.cod.evaluate import evaluate
 
+    if args.image is not None and args.image.suffix.lower() != ".png":
+        raise UsageError(f"--image {args.image}: must end in .png")
     model, _ = load_detector(args.model, args.env)
     apply_verbose(args)
+    samples = [] if args.image else None
     with tqdm(total=args.episodes, desc="eval-cod", unit="episode", disable=args.json) as bar:
-        result = evaluate(model, args.env, args.episodes, args.seed, args.frames, progress=bar.update)
+        result = evaluate(model, args.env, args.episodes, args.seed, args.frames, progress=bar.update, samples=samples)
+    if args.image:
+        import imageio.v2 as imageio
+
+        from perception.cod.evaluate import sample_sheet
+        args.image.parent.mkdir(parents=True, exist_ok=True)
+        imageio.imwrite(args.image, sample_sheet(samples[0]))
+        if not args.json:
+            print(f"wrote {args.image} ({samples[0]['variation']})")
     if args.json:
         print(json.dumps(result))
         return SUCCESS
