@@ -4,8 +4,11 @@ Tables (one row per size, one column per configuration, best in bold), for the
 in-distribution and out-of-distribution splits:
   coverage   ratio of problems solved within the limit (Tables 5.1, 5.5, 5.6)
   time       search time, mean ± std, time-outs counted at the limit (5.2, 5.7)
+  total      total time (parsing, grounding, loading a model, search), likewise
   length     plan length, mean ± std over solved problems (5.3, 5.8)
   expanded   expanded nodes, mean ± std, time-outs with their partial counts (5.4)
+and, where coverage differs, time and length again on the problems every configuration solved
+(the layout of Tables 5.7 / 5.8, which compare on the problems STRIPS-HGN solved).
 With reference logs (a folder of FD / Scorpion `*.log`, or their summary.csv):
   gap        plan length / optimal length, mean over solved problems
   vs-ref     for the same heuristic, our expansions and search time / the reference's
@@ -74,6 +77,8 @@ def cell_values(runs: list[dict], metric: str):
         return sum(r["solved"] for r in runs) / len(runs)
     if metric == "time":
         return _mean_std([r["search_time"] if r["solved"] else r["time_limit"] for r in runs])
+    if metric == "total":
+        return _mean_std([r["total_time"] if r["solved"] else r["time_limit"] for r in runs])
     if metric == "length":
         return _mean_std([r["plan_length"] for r in runs if r["solved"]])
     if metric == "expanded":
@@ -82,7 +87,22 @@ def cell_values(runs: list[dict], metric: str):
 
 
 METRICS = {"coverage": ("Ratio of problems solved", max), "time": ("Search time (s), mean ± std", min),
+           "total": ("Total time (s), mean ± std", min),
            "length": ("Plan length, mean ± std", min), "expanded": ("Expanded nodes, mean ± std", min)}
+NOTES = {"time": "A time-out counts at the time limit, so a mean with time-outs is a lower bound.",
+         "total": "Parsing, grounding, loading a model and search; a time-out counts at the limit.",
+         "length": "Over the problems the configuration solved.",
+         "expanded": "A time-out counts with the expansions it made before the limit."}
+
+
+def commonly_solved(runs: list[dict]) -> list[dict]:
+    """The runs on the problems that every configuration of `runs` solved."""
+    configs = {r["config"] for r in runs}
+    solved = defaultdict(set)
+    for r in runs:
+        if r["solved"]:
+            solved[r["problem"]].add(r["config"])
+    return [r for r in runs if solved[r["problem"]] == configs]
 
 
 def table(runs: list[dict], metric: str, sizes: list[int], configs: list[str]) -> list[list]:
@@ -98,7 +118,7 @@ def _fmt(value, metric) -> str:
         return "-"
     if metric == "coverage":
         return f"{value:.2f}"
-    digits = 3 if metric == "time" else 2
+    digits = 3 if metric in ("time", "total") else 2
     return f"{value[0]:.{digits}f} ± {value[1]:.{digits}f}"
 
 
@@ -197,14 +217,17 @@ def write_report(results: Path, out: Path | None = None, reference: Path | None 
     if machine:
         lines += [f"Machine: {machine}  "]
     limits = sorted({r["time_limit"] for r in runs})
-    lines += [f"{len(runs)} runs, time limit {', '.join(f'{l:g}' for l in limits)} s, "
-              f"in-distribution sizes {lo}-{hi}.", ""]
+    inside = [n for n in sizes if lo <= n <= hi]
+    lines += [f"{len(runs)} runs, time limit {', '.join(f'{l:g}' for l in limits)} s, sizes "
+              f"{', '.join(map(str, sizes))}" + (f" (in-distribution: {lo}-{hi})." if inside else
+                                                   f" (none in the in-distribution range {lo}-{hi})."), ""]
     for split, split_sizes in splits:
         if not split_sizes:
             continue
         for metric, (name, _) in METRICS.items():
             rows = table(runs, metric, split_sizes, configs)
-            lines += [f"## {split}: {name}", ""] + markdown_table(rows, metric, configs) + [""]
+            note = [NOTES[metric], ""] if metric in NOTES else []
+            lines += [f"## {split}: {name}", ""] + note + markdown_table(rows, metric, configs) + [""]
             with open(out / f"{split.lower()}-{metric}.csv", "w", newline="") as f:
                 w = csv.writer(f)
                 w.writerow(["size"] + [f"{c} {stat}" for c in configs for stat in
@@ -212,6 +235,13 @@ def write_report(results: Path, out: Path | None = None, reference: Path | None 
                 for row in rows:
                     w.writerow([row[0]] + [x for v in row[1:] for x in
                                            ((v,) if metric == "coverage" else (v if v else ("", "")))])
+        common = commonly_solved([r for r in runs if r["size"] in split_sizes])
+        if 0 < len(common) < len([r for r in runs if r["size"] in split_sizes]):
+            for metric in ("time", "length"):
+                rows = table(common, metric, split_sizes, configs)
+                lines += [f"## {split}: {METRICS[metric][0]}, on the problems every configuration solved", "",
+                          f"{len(common) // max(len(configs), 1)} problems (Tables 5.7 / 5.8 layout).", ""]
+                lines += markdown_table(rows, metric, configs) + [""]
     if reference is not None:
         ref = load_reference(reference)
         ref_lines, csv_rows = reference_comparison(runs, ref, configs)

@@ -100,7 +100,8 @@ def test_ray_executor_gives_the_same_lines_as_local(tiny_problems, tmp_path):
 def run_line(problem, size, config, solved, length, expanded, time, limit=300):
     return {"problem": problem, "size": size, "config": config, "heuristic": config, "search": "astar",
             "solved": solved, "status": "solved" if solved else "timeout", "plan_length": length if solved else None,
-            "expanded": expanded, "search_time": time if solved else limit, "time_limit": limit}
+            "expanded": expanded, "search_time": time if solved else limit, "total_time": (time + 0.5) if solved else limit,
+            "time_limit": limit}
 
 
 HANDMADE = [run_line("bw-05-00", 5, "hadd", True, 10, 20, 1.0), run_line("bw-05-01", 5, "hadd", True, 14, 40, 3.0),
@@ -141,6 +142,12 @@ def test_report_has_the_thesis_tables_and_reference_comparison(tmp_path):
     assert f"| hadd | astar-hadd | 3/3 | {(1 + 14 / 12 + 30 / 28) / 3:.3f} | 0.500 | 2.0 |" in text
     assert "| lmcut | astar-lmcut | 1/3 | 1.000 | 2.000 | 4.0 |" in text
     assert (res / "coverage.png").exists() and (res / "in-distribution-coverage.csv").exists()
+    total = text.split("## In-distribution: Total time (s), mean ± std")[1].split("##")[0]
+    assert "| 5 | **2.500 ± 1.000** | 151.250 ± 148.750 |" in total  # search + 0.5 s; a time-out at the limit
+    common = text.split("## In-distribution: Search time (s), mean ± std, on the problems every configuration solved")[1]
+    assert common.split("\n")[2] == "1 problems (Tables 5.7 / 5.8 layout)." and "| 5 | **1.000 ± 0.000** | 2.000 ± 0.000 |" in common
+    assert "Out-of-distribution: Search time (s), mean ± std, on the problems" not in text  # none solved by all
+    assert "A time-out counts at the time limit" in text and "sizes 5, 11 (in-distribution: 5-10)." in text
 
 
 def test_reference_logs_folder_reads_like_the_summary(summary):
