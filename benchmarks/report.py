@@ -7,6 +7,7 @@ in-distribution and out-of-distribution splits:
   total      total time (parsing, grounding, loading a model, search), likewise
   length     plan length, mean ± std over solved problems (5.3, 5.8)
   expanded   expanded nodes, mean ± std, time-outs with their partial counts (5.4)
+  rate       states evaluated per second of search, and per expansion, over solved problems
 and, where coverage differs, time and length again on the problems every configuration solved
 (the layout of Tables 5.7 / 5.8, which compare on the problems STRIPS-HGN solved).
 With reference logs (a folder of FD / Scorpion `*.log`, or their summary.csv):
@@ -83,16 +84,25 @@ def cell_values(runs: list[dict], metric: str):
         return _mean_std([r["plan_length"] for r in runs if r["solved"]])
     if metric == "expanded":
         return _mean_std([r["expanded"] for r in runs if r.get("expanded") is not None])
+    if metric == "rate":
+        return _mean_std([r["evaluated"] / r["search_time"] for r in runs if r["solved"] and r["search_time"] > 0])
+    if metric == "per-expansion":
+        return _mean_std([r["evaluated"] / r["expanded"] for r in runs if r["solved"] and r["expanded"]])
     raise KeyError(metric)
 
 
 METRICS = {"coverage": ("Ratio of problems solved", max), "time": ("Search time (s), mean ± std", min),
            "total": ("Total time (s), mean ± std", min),
-           "length": ("Plan length, mean ± std", min), "expanded": ("Expanded nodes, mean ± std", min)}
+           "length": ("Plan length, mean ± std", min), "expanded": ("Expanded nodes, mean ± std", min),
+           "rate": ("States evaluated per second of search, mean ± std", max),
+           "per-expansion": ("States evaluated per expansion, mean ± std", None)}
 NOTES = {"time": "A time-out counts at the time limit, so a mean with time-outs is a lower bound.",
          "total": "Parsing, grounding, loading a model and search; a time-out counts at the limit.",
          "length": "Over the problems the configuration solved.",
-         "expanded": "A time-out counts with the expansions it made before the limit."}
+         "expanded": "A time-out counts with the expansions it made before the limit.",
+         "rate": "Over the problems the configuration solved: the heuristic's throughput inside search "
+                 "(batches of one expansion's new successors), one thread per run.",
+         "per-expansion": "Over the problems the configuration solved: the batch size the heuristic sees."}
 
 
 def commonly_solved(runs: list[dict]) -> list[dict]:
@@ -118,6 +128,8 @@ def _fmt(value, metric) -> str:
         return "-"
     if metric == "coverage":
         return f"{value:.2f}"
+    if metric == "rate":
+        return f"{value[0]:,.0f} ± {value[1]:,.0f}"
     digits = 3 if metric in ("time", "total") else 2
     return f"{value[0]:.{digits}f} ± {value[1]:.{digits}f}"
 
@@ -128,7 +140,7 @@ def markdown_table(rows, metric, configs) -> list[str]:
     for row in rows:
         vals = row[1:]
         keys = [v if metric == "coverage" else v[0] for v in vals if v is not None]
-        best = best_of(keys) if keys else None
+        best = best_of(keys) if keys and best_of else None
         cells = []
         for v in vals:
             text = _fmt(v, metric)

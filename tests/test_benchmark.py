@@ -100,7 +100,8 @@ def test_ray_executor_gives_the_same_lines_as_local(tiny_problems, tmp_path):
 def run_line(problem, size, config, solved, length, expanded, time, limit=300):
     return {"problem": problem, "size": size, "config": config, "heuristic": config, "search": "astar",
             "solved": solved, "status": "solved" if solved else "timeout", "plan_length": length if solved else None,
-            "expanded": expanded, "search_time": time if solved else limit, "total_time": (time + 0.5) if solved else limit,
+            "expanded": expanded, "evaluated": 2 * expanded, "search_time": time if solved else limit,
+            "total_time": (time + 0.5) if solved else limit,
             "time_limit": limit}
 
 
@@ -147,6 +148,8 @@ def test_report_has_the_thesis_tables_and_reference_comparison(tmp_path):
     common = text.split("## In-distribution: Search time (s), mean ± std, on the problems every configuration solved")[1]
     assert common.split("\n")[2] == "1 problems (Tables 5.7 / 5.8 layout)." and "| 5 | **1.000 ± 0.000** | 2.000 ± 0.000 |" in common
     assert "Out-of-distribution: Search time (s), mean ± std, on the problems" not in text  # none solved by all
+    rate = text.split("## In-distribution: States evaluated per second of search, mean ± std")[1].split("##")[0]
+    assert "| 5 | **33 ± 7** | 30 ± 0 |" in rate  # hadd: 40 / 1 s and 80 / 3 s; lmcut: 60 / 2 s (solved only)
     assert "A time-out counts at the time limit" in text and "sizes 5, 11 (in-distribution: 5-10)." in text
 
 
