@@ -1,0 +1,119 @@
+"""Real competition domains: A* + LM-cut, ours beside the bundled Fast Downward, on the first
+problems of one version of each domain of the optimal STRIPS track of the Fast Downward benchmark
+collection (github.com/aibasel/downward-benchmarks; pass a checkout with --benchmarks).
+
+Per problem: status, plan cost, initial h and expansions of both planners. Each finished pair
+appends a line to OUT/runs.jsonl, so a rerun resumes; OUT/table.md is rewritten every time.
+
+    git clone https://github.com/aibasel/downward-benchmarks runs/downward-benchmarks
+    python benchmarks/ipc/run.py --benchmarks runs/downward-benchmarks --problems 2 --time-limit 30
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import subprocess
+import sys
+from pathlib import Path
+
+from planner.oracle import run_fast_downward
+
+REPO = Path(__file__).resolve().parents[2]
+DOMAINS = ("airport", "barman-opt14-strips", "blocks", "childsnack-opt14-strips", "data-network-opt18-strips",
+           "depot", "driverlog", "elevators-opt11-strips", "floortile-opt14-strips", "freecell",
+           "ged-opt14-strips", "grid", "gripper", "hiking-opt14-strips", "logistics00", "miconic", "movie",
+           "mprime", "mystery", "nomystery-opt11-strips", "openstacks-opt14-strips",
+           "organic-synthesis-opt18-strips", "parcprinter-opt11-strips", "parking-opt14-strips", "pathways",
+           "pegsol-opt11-strips", "petri-net-alignment-opt18-strips", "pipesworld-notankage",
+           "pipesworld-tankage", "psr-small", "rovers", "satellite", "scanalyzer-opt11-strips",
+           "snake-opt18-strips", "sokoban-opt11-strips", "spider-opt18-strips", "storage", "termes-opt18-strips",
+           "tetris-opt14-strips", "tidybot-opt14-strips", "tpp", "transport-opt14-strips", "trucks-strips",
+           "visitall-opt14-strips", "woodworking-opt11-strips", "zenotravel")
+
+
+def problem_pairs(folder: Path, count: int) -> list[tuple[Path, Path]]:
+    """The first `count` (domain file, problem file) pairs of a domain folder, sorted by name (a
+    problem's own `pNN-domain.pddl` / `domain_pNN.pddl` where the folder has no `domain.pddl`)."""
+    problems = sorted(p for p in folder.glob("*.pddl") if "domain" not in p.name)[:count]
+    pairs = []
+    for p in problems:
+        for name in ("domain.pddl", f"{p.stem.split('-')[0]}-domain.pddl", f"domain_{p.stem}.pddl",
+                     f"{p.stem}-domain.pddl"):
+            if (folder / name).exists():
+                pairs.append((folder / name, p))
+                break
+    return pairs
+
+
+def ours(domain: Path, problem: Path, time_limit: float) -> dict:
+    cmd = [sys.executable, "-m", "tamp.cli", "plan", str(domain), str(problem), "--heuristic", "lmcut",
+           "--time-limit", str(time_limit), "--json"]
+    done = subprocess.run(cmd, capture_output=True, text=True, cwd=REPO, timeout=time_limit + 120)
+    try:
+        r = json.loads(done.stdout)
+    except json.JSONDecodeError:
+        return {"status": "error", "error": (done.stderr.strip().splitlines() or ["?"])[-1][:200]}
+    return {k: r.get(k) for k in ("status", "plan_cost", "initial_h", "expanded", "total_time")}
+
+
+def fast_downward(domain: Path, problem: Path, time_limit: float) -> dict:
+    r = run_fast_downward(domain, problem, "astar-lmcut", time_limit=time_limit)
+    return {"status": r.status, "plan_cost": r.plan_cost, "initial_h": r.initial_h, "expanded": r.expanded,
+            "total_time": r.total_time}
+
+
+def cell(r: dict, key: str) -> str:
+    return "-" if r.get(key) is None or r["status"] != "solved" and key != "initial_h" else str(r[key])
+
+
+def write_table(rows: list[dict], out: Path, command: str) -> None:
+    solved_fd = [r for r in rows if r["fd"]["status"] == "solved"]
+    both = [r for r in solved_fd if r["ours"]["status"] == "solved"]
+    same = [r for r in both if r["ours"]["plan_cost"] == r["fd"]["plan_cost"]]
+    lines = ["# IPC domains: A* + LM-cut, ours and Fast Downward", "", f"Command: `{command}`  ",
+             f"Machine: {platform.machine()}, Python {platform.python_version()}; one run at a time.", "",
+             f"{len(rows)} problems of {len({r['domain'] for r in rows})} domains. Fast Downward solves "
+             f"{len(solved_fd)}; we solve {len(both)} of those, {len(same)} at Fast Downward's cost.", "",
+             "| domain | problem | FD status | FD cost | FD h0 | FD expanded | our status | our cost | our h0 | "
+             "our expanded |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        f, o = r["fd"], r["ours"]
+        status = o["status"] if o["status"] != "error" else f"error: {o.get('error', '')}"
+        lines.append(f"| {r['domain']} | {r['problem']} | {f['status']} | {cell(f, 'plan_cost')} | "
+                     f"{cell(f, 'initial_h')} | {cell(f, 'expanded')} | {status} | {cell(o, 'plan_cost')} | "
+                     f"{cell(o, 'initial_h')} | {cell(o, 'expanded')} |")
+    (out / "table.md").write_text("\n".join(lines) + "\n")
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--benchmarks", type=Path, required=True, help="a checkout of aibasel/downward-benchmarks")
+    ap.add_argument("--problems", type=int, default=2, help="first problems per domain")
+    ap.add_argument("--time-limit", type=float, default=30.0, help="seconds per planner and problem")
+    ap.add_argument("--domains", default=",".join(DOMAINS), help="comma-separated domain folders")
+    ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "ipc" / "results")
+    opts = ap.parse_args()
+    opts.out.mkdir(parents=True, exist_ok=True)
+    runs = opts.out / "runs.jsonl"
+    done = {(r["domain"], r["problem"]): r for r in map(json.loads, runs.read_text().splitlines())} \
+        if runs.exists() else {}
+    rows = []
+    for domain in opts.domains.split(","):
+        for dom_file, prob_file in problem_pairs(opts.benchmarks / domain, opts.problems):
+            key = (domain, prob_file.stem)
+            if key not in done:
+                done[key] = {"domain": domain, "problem": prob_file.stem, "time_limit": opts.time_limit,
+                             "fd": fast_downward(dom_file, prob_file, opts.time_limit),
+                             "ours": ours(dom_file, prob_file, opts.time_limit)}
+                with open(runs, "a") as f:
+                    f.write(json.dumps(done[key]) + "\n")
+                print(json.dumps(done[key]), flush=True)
+            rows.append(done[key])
+    command = (f"python benchmarks/ipc/run.py --benchmarks {opts.benchmarks} --problems {opts.problems} "
+               f"--time-limit {opts.time_limit:g}")
+    write_table(rows, opts.out, command)
+
+
+if __name__ == "__main__":
+    main()
