@@ -55,3 +55,78 @@ def test_samples_follow_the_weights_and_the_mode_is_the_heaviest_mean():
     assert draws[draws > 0].mean().item() == pytest.approx(0.5, abs=0.01)
     assert mixture.mode(p[:1]).item() == pytest.approx(0.5)
     assert draws.min() >= -1 and draws.max() <= 1
+
+
+TINY_POLICY = dict(image_size=32, demo_size=16, demo_frames=2, width=8, embedding=16, layers=1, heads=2, hidden=32)
+
+
+def tiny_batch(n=4, per_demo=2, seed=0):
+    g = torch.Generator().manual_seed(seed)
+    return {"images": torch.rand(n, 3, 32, 32, generator=g), "demos": torch.rand(n // per_demo, 2, 3, 16, 16, generator=g),
+            "per_demo": torch.full((n // per_demo,), per_demo), "boxes": torch.rand(n, 2, 4, generator=g),
+            "proprio": torch.randn(n, 15, generator=g), "placing": torch.tensor([False, True] * (n // 2)),
+            "actions": torch.rand(n, 7, generator=g) * 2 - 1}
+
+
+@pytest.mark.parametrize("variant", ["mosaic", "mosaic-ctod", "mosaic-cod", "mosaic-cod-p", "mosaic-ctod-gt-bb-p"])
+def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
+    """(-gt-bb variants have the network of their base; only their boxes' source differs.)"""
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    net = PolicyNet(PolicyConfig(variant=variant, **TINY_POLICY))
+    batch = tiny_batch()
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
+    losses = []
+    for _ in range(20):
+        loss = net.loss(batch)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(loss.item())
+    assert losses[-1] < 0.8 * losses[0]
+    tokens = net.backbone.demo_tokens(batch["demos"][:1])
+    assert tokens.shape == (1, 2 * 1, 16)  # 2 frames of (16 / 16)^2 tokens
+    params = net(batch["images"][:1], tokens, batch["boxes"][:1], batch["proprio"][:1], batch["placing"][:1])
+    assert params.shape == (1, 7, 3 * 3)
+
+
+def test_the_placing_module_alone_sees_the_place_box():
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    net = PolicyNet(PolicyConfig(variant="mosaic-cod", **TINY_POLICY)).eval()
+    b = tiny_batch(2)
+    tokens = net.backbone.demo_tokens(b["demos"][:1]).repeat(2, 1, 1)
+    moved = b["boxes"].clone()
+    moved[:, 1] += 0.3  # another place box
+    reaching, placing = torch.tensor([False, False]), torch.tensor([True, True])
+    with torch.no_grad():
+        same = net(b["images"], tokens, b["boxes"], placing=reaching), net(b["images"], tokens, moved, placing=reaching)
+        differ = net(b["images"], tokens, b["boxes"], placing=placing), net(b["images"], tokens, moved, placing=placing)
+    assert torch.equal(*same) and not torch.allclose(*differ)
+
+
+def test_the_enable_signal_latches_at_the_first_gripper_close():
+    import numpy as np
+
+    from skills.policy.occp.enable import EnableSignal, placing_labels
+
+    signal = EnableSignal()
+    seen = [signal.update([0, 0, 0, 0, 0, 0, g]) for g in (-1, -1, 1, -1, -1)]
+    assert seen == [False, False, True, True, True]
+    assert placing_labels(np.array([-1, -1, 1, 1, -1, -1])).tolist() == [False, False, False, True, True, True]
+    assert not placing_labels(np.array([-1, -1])).any()
+
+
+def test_variant_names_parse_and_bad_ones_are_refused():
+    from skills.policy.occp.config import VARIANTS, parse_variant
+
+    assert parse_variant("mosaic-cod-gt-bb-p") == ("mosaic-cod", True, True)
+    assert parse_variant("mosaic") == ("mosaic", False, False)
+    assert len(VARIANTS) == 10
+    for bad in ("mosaic-gt-bb", "occp", "mosaic-cod-p-gt-bb"):
+        with pytest.raises(ValueError, match="unknown policy variant"):
+            parse_variant(bad)

@@ -1,0 +1,73 @@
+"""Configuration of the MOSAIC-style policies; every hyper-parameter is written to config.json.
+
+Variants (the thesis' names): `mosaic` (no boxes), `mosaic-ctod` (one control module fed the
+target box), `mosaic-cod` (OCCP: a reaching module fed the target box and a placing module fed
+the place box). Suffixes: `-gt-bb`, ground-truth boxes instead of the detector's (the ideal
+system); `-p`, proprioception into the control modules. E.g. `mosaic-cod-gt-bb-p`.
+"""
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+BASES = ("mosaic", "mosaic-ctod", "mosaic-cod")
+ACTION_DIM = 7  # OSC_POSE deltas (3 position, 3 rotation), normalised to [-1, 1], and the gripper
+PROPRIO_DIM = 15  # joint positions (6), gripper joint positions (6), end-effector position (3)
+
+
+def parse_variant(name: str) -> tuple[str, bool, bool]:
+    """'mosaic-cod-gt-bb-p' -> ('mosaic-cod', ground-truth boxes, proprioception); ValueError
+    for a name that is none of the variants."""
+    rest, proprio = (name[:-2], True) if name.endswith("-p") else (name, False)
+    rest, gt_boxes = (rest[:-6], True) if rest.endswith("-gt-bb") else (rest, False)
+    if rest not in BASES or (gt_boxes and rest == "mosaic"):
+        raise ValueError(f"unknown policy variant {name!r}: one of {', '.join(BASES)}, with -gt-bb "
+                         "(not for mosaic) and/or -p")
+    return rest, gt_boxes, proprio
+
+
+VARIANTS = tuple(b + g + p for b in BASES for g in ("", "-gt-bb") for p in ("", "-p")
+                 if not (b == "mosaic" and g))
+
+
+@dataclass
+class PolicyConfig:
+    """A MOSAIC backbone: one residual encoder for agent and demonstration frames (stride 16),
+    their tokens related by `layers` self-attention layers into the control embedding (the mean
+    of the agent tokens), and per control module an MLP to a mixture of `mixtures` discretised
+    logistics per action dimension. The policy acts every `action_repeat` control steps."""
+
+    variant: str = "mosaic-cod"
+    image_size: int = 128
+    demo_frames: int = 4
+    demo_size: int = 64
+    width: int = 32
+    embedding: int = 128
+    layers: int = 2
+    heads: int = 4
+    hidden: int = 256
+    mixtures: int = 3
+    bins: int = 256
+    action_repeat: int = 4
+
+    def __post_init__(self):
+        parse_variant(self.variant)
+
+    @property
+    def base(self) -> str:
+        return parse_variant(self.variant)[0]
+
+    @property
+    def gt_boxes(self) -> bool:
+        return parse_variant(self.variant)[1]
+
+    @property
+    def proprio(self) -> bool:
+        return parse_variant(self.variant)[2]
+
+    @property
+    def modules(self) -> tuple[str, ...]:
+        """The control modules: `reach` and `place` for mosaic-cod, else one `control`."""
+        return ("reach", "place") if self.base == "mosaic-cod" else ("control",)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
