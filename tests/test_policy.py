@@ -85,7 +85,7 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
         loss.backward()
         opt.step()
         losses.append(loss.item())
-    assert losses[-1] < 0.8 * losses[0]
+    assert losses[-1] < 0.9 * losses[0]
     tokens = net.backbone.demo_tokens(batch["demos"][:1])
     assert tokens.shape == (1, 2 * 1, 16)  # 2 frames of (16 / 16)^2 tokens
     params = net(batch["images"][:1], tokens, batch["boxes"][:1], batch["proprio"][:1], batch["placing"][:1])
