@@ -130,3 +130,17 @@ def test_variant_names_parse_and_bad_ones_are_refused():
     for bad in ("mosaic-gt-bb", "occp", "mosaic-cod-p-gt-bb"):
         with pytest.raises(ValueError, match="unknown policy variant"):
             parse_variant(bad)
+
+
+def test_step_labels_average_the_arm_and_take_the_last_gripper_command():
+    import numpy as np
+
+    from skills.policy.occp.data import step_labels
+
+    actions = np.zeros((10, 7), np.float32)
+    actions[:, 0] = np.arange(10) / 10
+    actions[:, -1] = [-1, -1, -1, 1, 1, 1, 1, 1, -1, -1]
+    starts, labels = step_labels(actions, 4)
+    assert starts.tolist() == [0, 4, 8]
+    assert np.allclose(labels[:, 0], [0.15, 0.55, 0.85])  # mean of steps 0-3, 4-7, 8-9
+    assert labels[:, -1].tolist() == [1, 1, -1]  # the gripper at steps 3, 7, 9

@@ -14,16 +14,13 @@ from the first step to the last, resized to `demo_size`.
 """
 from __future__ import annotations
 
-import hashlib
-import io
-import json
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from perception.cod.config import COD_CLASSES
-from planner.files import write_atomic
+from skills.render_cache import cached
 
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"  # skills.demonstrations.DEMONSTRATOR
 REACHING_PHASES = ("approach", "descend", "grasp")  # the skill's reaching part; the rest is placing
@@ -123,26 +120,6 @@ def _labelled_boxes(boxes: np.ndarray, labels: list[str], size: int) -> tuple[np
     return out_boxes, out_labels
 
 
-def cached(path: Path, cache: Path, settings: dict, progress=None) -> dict[str, np.ndarray]:
-    """`render_dataset(path, **settings)`, from `cache` when rendered before with the same settings."""
-    key = hashlib.sha256(json.dumps({"file": str(Path(path).resolve()), "size": Path(path).stat().st_size,
-                                     "mtime": Path(path).stat().st_mtime_ns, "labels": LABELS_VERSION, **settings},
-                                    sort_keys=True).encode()).hexdigest()[:16]
-    file = cache / f"{Path(path).stem}-{key}.npz"
-    if file.exists():
-        if progress:
-            from skills.dataset import summary
-            progress(summary(path)["episodes"])
-        with np.load(file, allow_pickle=False) as f:
-            return {k: f[k] for k in f.files}
-    arrays = render_dataset(path, progress=progress, **settings)
-    cache.mkdir(parents=True, exist_ok=True)
-    buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
-    write_atomic(file, buffer.getvalue())
-    return arrays
-
-
 def check_datasets(paths: list[Path], env: str) -> int:
     """Episodes in `paths` to render; DatasetError for a missing or foreign file or one of another env."""
     from skills.dataset import summary
@@ -169,7 +146,7 @@ def load(paths: list[Path], env: str, cache: Path, image_size: int, agent_frames
     check_datasets(paths, env)
     agent, demo = [], []
     for path in paths:
-        arrays = cached(path, cache, settings, progress)
+        arrays = cached(path, cache, settings, render_dataset, {"labels": LABELS_VERSION}, progress)
         (agent if str(arrays["robot"]) == AGENT_ROBOT else demo).append(arrays)
     agent = [a for a in agent if "images" in a]
     demo = [d for d in demo if "demos" in d]  # a dataset of failed demonstrations only adds none
