@@ -144,3 +144,60 @@ def test_step_labels_average_the_arm_and_take_the_last_gripper_command():
     assert starts.tolist() == [0, 4, 8]
     assert np.allclose(labels[:, 0], [0.15, 0.55, 0.85])  # mean of steps 0-3, 4-7, 8-9
     assert labels[:, -1].tolist() == [1, 1, -1]  # the gripper at steps 3, 7, 9
+
+
+def synthetic_steps(n=24, seed=0):
+    """Two variations, 4 episodes each of n / 8 samples, and two demonstrations per variation."""
+    import numpy as np
+
+    from skills.policy.occp.data import PolicySteps
+
+    rng = np.random.default_rng(seed)
+    per = n // 8
+    return PolicySteps(
+        images=rng.integers(0, 255, (n, 32, 32, 3), dtype=np.uint8),
+        boxes=rng.random((n, 2, 4), dtype=np.float32), proprio=rng.standard_normal((n, 15)).astype(np.float32),
+        actions=rng.uniform(-1, 1, (n, 7)).astype(np.float32), placing=np.arange(n) % per >= per // 2,
+        episode=np.repeat(np.arange(8), per), step=np.tile(np.arange(per) * 4, 8),
+        variation=np.repeat(["blocks/red/green", "blocks/green/slot"] * 4, per),
+        demos=rng.integers(0, 255, (4, 2, 16, 16, 3), dtype=np.uint8),
+        demo_variation=np.array(["blocks/red/green", "blocks/green/slot"] * 2))
+
+
+def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_path, monkeypatch):
+    import skills.policy.occp.train as policy_train
+    from safetensors.torch import load_file
+    from skills.policy.occp.checkpoint import load_policy
+    from skills.policy.occp.config import PolicyConfig
+
+    steps = synthetic_steps()
+    model_cfg = PolicyConfig(variant="mosaic-cod", **TINY_POLICY)
+    cfg = policy_train.PolicyTrainConfig(epochs=2, demos_per_batch=2, steps_per_demo=2, warmup_steps=2,
+                                         val_fraction=0.25, seed=1)
+    real_save = policy_train.save_training_state
+
+    def save_then_die(*args):
+        real_save(*args)
+        raise KeyboardInterrupt  # the kill, right after epoch 1's state is on disk
+
+    monkeypatch.setattr(policy_train, "save_training_state", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "resumed", {"env": "blocks"}, progress=False)
+    monkeypatch.setattr(policy_train, "save_training_state", real_save)
+    summary = policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "resumed", {"env": "blocks"},
+                                 progress=False)
+    policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "straight", {"env": "blocks"}, progress=False)
+    a = load_file(str(tmp_path / "resumed" / ".train-state" / "state.safetensors"))
+    b = load_file(str(tmp_path / "straight" / ".train-state" / "state.safetensors"))
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    assert summary["epochs"] == 2 and len(summary["history"]) == 2
+    net, config = load_policy(tmp_path / "straight", "blocks")
+    again, _ = load_policy(tmp_path / "straight", "blocks")
+    batch = policy_train.batch_of(steps, [(0, [0, 1])], steps.boxes)
+    tokens = net.backbone.demo_tokens(batch["demos"]).repeat(2, 1, 1)
+    with torch.no_grad():
+        args = (batch["images"], tokens, batch["boxes"], batch["proprio"], batch["placing"])
+        assert torch.equal(net(*args), again(*args))
+    assert config["format"] == "occp/1" and config["model"]["variant"] == "mosaic-cod"
+    with pytest.raises(Exception, match="trained on 'blocks', not 'pick-place'"):
+        load_policy(tmp_path / "straight", "pick-place")

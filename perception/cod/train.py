@@ -84,8 +84,9 @@ def make_groups(frames: FrameSet, indices: np.ndarray, per_demo: int, rng) -> li
 def batch_tensors(frames: FrameSet, groups, classes: int):
     """(images (B, 3, S, S), demos (D, T, 3, s, s), frames per demo, torchvision targets) of groups."""
     idx = np.concatenate([g for _, g in groups])
-    images = torch.from_numpy(frames.images[idx]).permute(0, 3, 1, 2).float() / 255
-    demos = torch.from_numpy(frames.demos[[d for d, _ in groups]]).permute(0, 1, 4, 2, 3).float() / 255
+    # contiguous: a channels-last batch of 3 crashes torch 2.14's CPU convolution backward
+    images = torch.from_numpy(frames.images[idx]).permute(0, 3, 1, 2).contiguous().float() / 255
+    demos = torch.from_numpy(frames.demos[[d for d, _ in groups]]).permute(0, 1, 4, 2, 3).contiguous().float() / 255
     counts = torch.tensor([len(g) for _, g in groups])
     targets = []
     for i in idx:
@@ -118,7 +119,7 @@ def step_loss(model: ConditionedDetector, frames: FrameSet, groups, extra_demos=
     if c.picks:
         ids = [d for d, _ in groups] + list(extra_demos)
         if len(extra_demos):
-            extra = torch.from_numpy(frames.demos[list(extra_demos)]).permute(0, 1, 4, 2, 3).float() / 255
+            extra = torch.from_numpy(frames.demos[list(extra_demos)]).permute(0, 1, 4, 2, 3).contiguous().float() / 255
             embedding = torch.cat([embedding, model.embed_demo(extra)])
         parts = [command_parts(frames.demo_variation[d]) for d in ids]
         picks = torch.tensor([c.picks.index(p) for p, _ in parts])

@@ -1,0 +1,30 @@
+"""MOSAIC / OCCP checkpoints (format "occp/1"): see `planner.checkpoints` for the folder layout and
+the checks that raise CheckpointError with one line naming the file and the problem."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from planner.checkpoints import load_weights, read_checkpoint_config, write_checkpoint
+from planner.errors import CheckpointError
+
+FORMAT = "occp/1"
+
+
+def save_policy(model, out_dir: str | Path, metadata: dict) -> None:
+    """Write config.json (format, model hyper-parameters, `metadata`) + model.safetensors."""
+    write_checkpoint(out_dir, model, {"format": FORMAT, "model": model.config.to_dict(), **metadata})
+
+
+def load_policy(path: str | Path, env: str | None = None):
+    """(policy network in eval mode, config dict); with `env`, CheckpointError unless trained on it."""
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    config = read_checkpoint_config(path, FORMAT, "policy")
+    if env is not None and config.get("env") != env:
+        raise CheckpointError(f"a policy trained on {config.get('env')!r}, not {env!r}", str(path))
+    try:
+        model = PolicyNet(PolicyConfig(**config["model"]))
+    except (KeyError, TypeError, ValueError) as e:
+        raise CheckpointError(f"bad model section in config.json: {e}", str(Path(path) / "config.json"))
+    return load_weights(model, path), config
