@@ -201,3 +201,45 @@ def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_pa
     assert config["format"] == "occp/1" and config["model"]["variant"] == "mosaic-cod"
     with pytest.raises(Exception, match="trained on 'blocks', not 'pick-place'"):
         load_policy(tmp_path / "straight", "pick-place")
+
+
+@pytest.mark.parametrize("argv, code, message", [
+    (["--variant", "mosaic-cod"], 2, "is fed the detector's boxes: give --cod DIR"),
+    (["--variant", "mosaic-cod", "--cod", "{tmp}/none"], 35, "checkpoint folder not found"),
+    (["--variant", "mosaic-cod-gt-bb", "--env", "pick-place"], 36, "a blocks dataset, not pick-place"),
+])
+def test_train_policy_bad_input_is_one_line_before_any_rendering(tmp_path, capsys, argv, code, message):
+    from tamp.cli import main
+
+    data = tmp_path / "d.hdf5"
+    assert main(["collect", "--episodes", "1", "--no-render", "--out", str(data)]) == 0
+    capsys.readouterr()
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    env = [] if "--env" in argv else ["--env", "blocks"]
+    assert main(["train-policy", *env, *argv, "--data", str(data), "--out", str(tmp_path / "p"),
+                 "--cache", str(tmp_path / "cache")]) == code
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+    assert not (tmp_path / "cache").exists() and not (tmp_path / "p").exists()
+
+
+def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
+    """One agent and one demonstrator episode of one variation: rendered at the policy's rate,
+    trained one epoch, written as a loadable checkpoint."""
+    import json
+
+    from skills.policy.occp.checkpoint import load_policy
+    from tamp.cli import main
+
+    for robot in ("ur5e", "panda"):
+        assert main(["collect", "--robot", robot, "--variations", "1", "--episodes", "1", "--no-render",
+                     "--out", str(tmp_path / f"{robot}.hdf5")]) == 0
+    assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", "--env", "blocks", "--data",
+                 str(tmp_path / "ur5e.hdf5"), str(tmp_path / "panda.hdf5"), "--epochs", "1", "--action-repeat", "8",
+                 "--out", str(tmp_path / "p"), "--cache", str(tmp_path / "cache")]) == 0
+    assert "best validation loss" in capsys.readouterr().out
+    net, config = load_policy(tmp_path / "p", "blocks")
+    assert config["model"]["action_repeat"] == 8 and config["data"]["agent_episodes"] == 1
+    assert 15 <= config["data"]["samples"] <= 30  # ~160 steps / 8
+    assert config["training"]["train_samples"] == config["data"]["samples"]  # one episode: nothing held out
+    assert json.loads((tmp_path / "p" / "config.json").read_text())["training"]["epochs_trained"] == 1

@@ -58,7 +58,8 @@ def split_episodes(frames: FrameSet, cfg: CODTrainConfig) -> tuple[np.ndarray, n
     else:
         episodes = np.unique(frames.episode)
         rng = np.random.default_rng(cfg.seed)
-        held = rng.choice(episodes, max(1, round(len(episodes) * cfg.val_fraction)), replace=False)
+        held = rng.choice(episodes, min(len(episodes) - 1, max(1, round(len(episodes) * cfg.val_fraction))),  # one episode alone is trained on
+                          replace=False)
         val = np.isin(frames.episode, held)
     return np.flatnonzero(~val), np.flatnonzero(val)
 

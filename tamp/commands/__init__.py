@@ -3,7 +3,8 @@
 Adding one: a module here and its name in COMMANDS (the order of `tamp --help`)."""
 from importlib import import_module
 
-COMMANDS = ["plan", "validate", "plan_and_execute", "generate", "train_gnn", "benchmark", "collect", "train_cod", "eval_cod", "perceive"]
+COMMANDS = ["plan", "validate", "plan_and_execute", "generate", "train_gnn", "benchmark", "collect", "train_cod", "eval_cod",
+            "perceive", "train_policy"]
 
 
 def add_parsers(subparsers) -> None:

@@ -41,8 +41,8 @@ def split_episodes(steps: PolicySteps, cfg: PolicyTrainConfig) -> tuple[np.ndarr
         val = np.isin(steps.variation, cfg.holdout_variations)
     else:
         episodes = np.unique(steps.episode)
-        held = np.random.default_rng(cfg.seed).choice(episodes, max(1, round(len(episodes) * cfg.val_fraction)),
-                                                      replace=False)
+        held = np.random.default_rng(cfg.seed).choice(  # one episode alone is trained on, not held out
+            episodes, min(len(episodes) - 1, max(1, round(len(episodes) * cfg.val_fraction))), replace=False)
         val = np.isin(steps.episode, held)
     return np.flatnonzero(~val), np.flatnonzero(val)
 

@@ -1,0 +1,82 @@
+"""`tamp train-policy`: behaviour-clone a MOSAIC / OCCP policy from episode datasets."""
+from __future__ import annotations
+
+from pathlib import Path
+
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive
+from tamp.exitcodes import SUCCESS
+
+
+def add_parser(sub) -> None:
+    from skills.policy.occp.config import VARIANTS, PolicyConfig
+    from skills.sim import ENVS
+
+    d = PolicyConfig()
+    p = add_subcommand(sub, "train-policy", "behaviour-clone a pick-and-place policy",
+                       "Pair agent (UR5e) and demonstrator (Panda) episodes by command variation, render the frames "
+                       "at the policy's rate from the stored states (cached in --cache), add the boxes the variant "
+                       "sees (the --cod detector's, or the ground truth for -gt-bb), train with the mixture's "
+                       "negative log-likelihood, and write OUT/config.json + OUT/model.safetensors (best "
+                       "validation loss). Resumes a run in OUT.")
+    p.add_argument("--variant", choices=list(VARIANTS), default="mosaic-cod", help="the policy (see skills.policy.occp)")
+    p.add_argument("--env", choices=list(ENVS), required=True, help="the task the datasets hold")
+    p.add_argument("--data", type=Path, nargs="+", required=True, metavar="DATASET",
+                   help="agent and demonstrator datasets (tamp collect, --no-render is enough)")
+    p.add_argument("--cod", type=Path, default=None, metavar="DIR",
+                   help="the detector whose boxes the policy is fed (required unless -gt-bb or mosaic)")
+    p.add_argument("--out", type=Path, required=True, help="checkpoint folder")
+    p.add_argument("--action-repeat", type=positive(int), default=d.action_repeat,
+                   help="control steps per policy step (20 Hz control / repeat = the policy's rate)")
+    p.add_argument("--epochs", type=positive(int), default=10, help="passes over the training samples")
+    p.add_argument("--lr", type=positive(float), default=5e-4, help="AdamW peak learning rate")
+    p.add_argument("--holdout-variations", default="", metavar="KEYS",
+                   help="comma-separated variation keys validated on and never trained on (default: none)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
+    p.add_argument("--cache", type=Path, default=Path("runs/policy-frames"), help="rendered frames, per dataset")
+    p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
+    add_verbose(p)
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from tqdm import tqdm
+
+    from perception.cod.data import check_datasets
+    from skills.policy.occp import data
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.train import PolicyTrainConfig, train
+    from tamp import __version__
+
+    model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat)
+    needs_detector = model_cfg.base != "mosaic" and not model_cfg.gt_boxes
+    if needs_detector and args.cod is None:
+        raise UsageError(f"--variant {args.variant} is fed the detector's boxes: give --cod DIR")
+    detector = None
+    if needs_detector:  # checked before any rendering
+        from perception.cod.checkpoint import load_detector
+        detector, _ = load_detector(args.cod, args.env)
+    apply_verbose(args)
+    episodes = check_datasets(args.data, args.env)
+    with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
+        steps = data.load(args.data, args.env, args.cache, model_cfg.image_size, model_cfg.action_repeat,
+                          model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update)
+    holdout = [v for v in args.holdout_variations.split(",") if v]
+    unknown = sorted(set(holdout) - set(steps.variation))
+    if unknown:
+        raise UsageError(f"--holdout-variations: {unknown[0]} is not a variation of the data")
+    boxes = steps.boxes
+    if detector is not None:
+        with tqdm(total=len(steps), desc="detector boxes", unit="frame") as bar:
+            from skills.policy.occp.boxes import detector_boxes
+            boxes = detector_boxes(steps, detector, progress=bar.update)
+    print(f"{len(steps)} samples of {len(set(steps.episode))} episodes, {len(steps.demos)} demonstrations, "
+          f"{len(set(steps.variation))} variations")
+    cfg = PolicyTrainConfig(epochs=args.epochs, lr=args.lr, holdout_variations=holdout, seed=args.seed)
+    metadata = {"env": args.env, "code_version": __version__, "cod": str(args.cod) if detector is not None else None,
+                "data": {"datasets": [str(p) for p in args.data], "samples": len(steps),
+                         "agent_episodes": int(len(set(steps.episode))), "demonstrations": int(len(steps.demos)),
+                         "variations": int(len(set(steps.variation)))}}
+    summary = train(steps, boxes, model_cfg, cfg, args.out, metadata, resume=not args.no_resume)
+    print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
+          f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
+    return SUCCESS
