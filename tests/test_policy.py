@@ -243,3 +243,54 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     assert 15 <= config["data"]["samples"] <= 30  # ~160 steps / 8
     assert config["training"]["train_samples"] == config["data"]["samples"]  # one episode: nothing held out
     assert json.loads((tmp_path / "p" / "config.json").read_text())["training"]["epochs_trained"] == 1
+    # the checkpoint as a skill policy: eval-skill's JSON, a render every 8th control step only
+    assert main(["eval-skill", "--policy", str(tmp_path / "p"), "--env", "blocks", "--variations", "1",
+                 "--episodes", "1", "--repeats", "1", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    for key in ("reaching", "picking", "success", "reaching_wrong", "picking_wrong", "success_wrong_object",
+                "place_wrong_correct_object"):
+        assert 0 <= result[key] <= 1 and result[f"{key}_std"] == 0
+    assert result["ms_per_step"] > 0 and result["episodes"] == 1
+
+
+class _Swapped:
+    """The scripted expert carrying out another command than the one given: a deliberately wrong policy."""
+
+    cameras = ()
+
+    def __init__(self, swap):
+        from skills.policy.scripted import ScriptedPolicy
+
+        self.inner, self.swap = ScriptedPolicy(), swap
+
+    def reset(self, env, command):
+        self.inner.reset(env, self.swap(command))
+
+    def act(self, observation):
+        return self.inner.act(observation)
+
+    @property
+    def done(self):
+        return self.inner.done
+
+
+def test_the_skill_metrics_count_right_and_wrong_policies_exactly():
+    from skills.commands import Command
+    from skills.policy.scripted import ScriptedPolicy
+    from skills.sim import make_env
+    from skills.skill_eval import evaluate_skill
+
+    wrong_object = _Swapped(lambda c: Command(c.env, "green_box" if c.pick != "green_box" else "red_box", c.place))
+    wrong_place = _Swapped(lambda c: Command(c.env, c.pick, "bin3" if c.place != "bin3" else "bin2"))
+    env = make_env("pick-place")
+    try:
+        runs = {name: evaluate_skill(policy, env, ["pick-place/red_box/bin0"], episodes=1, repeats=2, seed=0)
+                for name, policy in (("expert", ScriptedPolicy()), ("object", wrong_object), ("place", wrong_place))}
+    finally:
+        env.close()
+    rates = lambda r: tuple(r[k] for k in ("reaching", "picking", "success", "reaching_wrong", "picking_wrong",
+                                            "success_wrong_object", "place_wrong_correct_object"))
+    assert rates(runs["expert"]) == (1, 1, 1, 0, 0, 0, 0)
+    assert rates(runs["object"]) == (0, 0, 0, 1, 1, 1, 0)
+    assert rates(runs["place"]) == (1, 1, 0, 0, 0, 0, 1)
+    assert runs["expert"]["success_std"] == 0 and runs["expert"]["episodes"] == 2

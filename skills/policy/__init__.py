@@ -27,8 +27,15 @@ def _scripted(context):
     return ScriptedPolicy()
 
 
+def _learned(context):
+    from skills.policy.learned import LearnedPolicy
+
+    return LearnedPolicy(context.get("model"), context.get("demonstration"))
+
+
 POLICIES: dict[str, Callable] = {
     "scripted": _scripted,
+    "occp": _learned,  # any MOSAIC / OCCP checkpoint; the default is checkpoints/occp-blocks
 }
 
 

@@ -25,6 +25,8 @@ def add_parser(sub) -> None:
     p.add_argument("--robot", choices=list(ROBOTS), default="ur5e", help="the arm that executes the skills")
     add_plugin_arguments(p)
     p.add_argument("--skills", choices=list(POLICIES), default="scripted", help="the policy that runs each skill")
+    p.add_argument("--skills-model", type=Path, default=None, metavar="DIR",
+                   help="checkpoint of a learned policy (default: its shipped one)")
     p.add_argument("--seed", type=int, default=0, help="seed of the simulation")
     p.add_argument("--plan-only", action="store_true", help="print the plan and its skills, do not simulate")
     p.add_argument("--video", type=Path, default=None,
@@ -76,7 +78,7 @@ def _execute(args, task, planner) -> int:
 
     frames = [] if args.video else None
     run = plan_and_execute(task, planner_printing, make_perception(args.perception, plugin_context(args, args.perception_model)),
-                           make_policy(args.skills, plugin_context(args)),
+                           make_policy(args.skills, plugin_context(args, args.skills_model)),
                            robot=args.robot, seed=args.seed, frames=frames, camera_size=args.camera_size)
     if args.video:
         from skills.replay import write_video

@@ -1,0 +1,96 @@
+"""A trained MOSAIC / OCCP checkpoint as a skill policy (registered as `occp`; the baselines load
+the same way, the variant read from the checkpoint).
+
+Per skill (`reset`): the demonstration of the command is made by the run's `demonstration`
+maker (the scripted Panda on a fresh scene) and embedded once, for the policy and for the
+detector. Per policy step (every `action_repeat` control steps, the camera is rendered only
+then): the front image, proprioception and the boxes the variant sees (the detector's top
+target and place boxes, or the ground truth for -gt-bb) give the mixture; the action taken is
+its mode, repeated until the next policy step; the enable signal picks the module. The skill is
+done once the placing module has opened the gripper again for `RELEASE_STEPS` policy steps.
+"""
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from skills.policy import mixture
+from skills.policy.occp.boxes import detected_boxes
+from skills.policy.occp.data import PROPRIO_KEYS
+from skills.policy.occp.enable import EnableSignal
+
+DEFAULT_MODEL = Path("checkpoints/occp-blocks")
+RELEASE_STEPS = 3
+REACHING_PHASE, PLACING_PHASE = 0, 4  # indices into skills.scripted.PHASES: approach, move
+
+
+class LearnedPolicy:
+    name = "occp"
+
+    def __init__(self, model: str | Path | None = None, demonstration=None, detector: str | Path | None = None):
+        from skills.policy.occp.checkpoint import load_policy
+
+        self.net, self.config = load_policy(model or DEFAULT_MODEL)
+        self.c = self.net.config
+        self.detector = None
+        if self.c.base != "mosaic" and not self.c.gt_boxes:
+            from perception.cod.checkpoint import load_detector
+            self.detector, _ = load_detector(detector or self.config.get("cod"), self.config["env"])
+        self.demonstration = demonstration
+        self.compute_seconds, self.compute_steps = 0.0, 0  # detector + policy time per policy step
+
+    def reset(self, env, command) -> None:
+        if self.demonstration is None:
+            raise ValueError("a learned policy needs a demonstration maker to condition on")
+        clip = self.demonstration(command.variation, list(getattr(env, "cubes", []) or []) or None,
+                                  self.c.demo_frames, self.c.demo_size)
+        frames = torch.from_numpy(np.asarray(clip)).permute(0, 3, 1, 2)[None].float() / 255
+        with torch.inference_mode():
+            self.tokens = self.net.backbone.demo_tokens(frames)
+            self.embedding = self.detector.embed_demo(frames)[0] if self.detector is not None else None
+        self.env, self.command = env, command
+        self.enable = EnableSignal()
+        self.steps, self.released, self.action = 0, 0, None
+        self.done = False
+        self.last_boxes = np.full((2, 4), np.nan, np.float32)
+
+    @property
+    def cameras(self) -> tuple[str, ...]:
+        """The front camera on the control steps where a new action is computed, else none."""
+        return ("front",) if self.steps % self.c.action_repeat == 0 else ()
+
+    def act(self, observation) -> tuple[np.ndarray, int]:
+        if self.steps % self.c.action_repeat == 0:
+            self.action = self._new_action(observation)
+        self.steps += 1
+        return self.action, PLACING_PHASE if self.enable.placing else REACHING_PHASE
+
+    def _new_action(self, observation) -> np.ndarray:
+        start = time.perf_counter()
+        image = observation["front_image"]
+        self.last_boxes = self._boxes(image)
+        tensor = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1)[None].float() / 255
+        proprio = torch.from_numpy(np.concatenate([np.asarray(observation[k], np.float32) for k in PROPRIO_KEYS]))[None]
+        boxes = torch.from_numpy(np.nan_to_num(self.last_boxes, nan=0.0))[None]
+        with torch.inference_mode():
+            params = self.net(tensor, self.tokens, boxes, proprio, torch.tensor([self.enable.placing]))
+        action = mixture.mode(params)[0].numpy().astype(np.float64)
+        was_placing = self.enable.placing
+        self.enable.update(action)
+        self.released = self.released + 1 if was_placing and action[-1] < 0 else 0
+        self.done = self.released >= RELEASE_STEPS
+        self.compute_seconds += time.perf_counter() - start
+        self.compute_steps += 1
+        return action
+
+    def _boxes(self, image: np.ndarray) -> np.ndarray:
+        if self.c.gt_boxes:  # the ideal system: the simulator's boxes of the command's objects
+            names = self.env.object_names()
+            rows = [names.index(self.command.pick), names.index(self.command.place)]
+            return (self.env.ground_truth_boxes("front")[rows] / image.shape[0]).astype(np.float32)
+        if self.detector is None:
+            return np.full((2, 4), np.nan, np.float32)
+        return detected_boxes(self.detector, image, self.embedding)

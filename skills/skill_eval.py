@@ -1,0 +1,58 @@
+"""Single-step skill evaluation with the thesis' metrics (Tables 3.5-3.12): rollouts of a policy
+on fresh scenes (seeds unseen in training) of each chosen variation, `episodes` per variation and
+repeat; per repeat the rate of each outcome over all its episodes; reported as mean and standard
+deviation over the repeats.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+# the thesis' metric -> the SkillOutcome field it counts
+METRICS = {"reaching": "reached", "picking": "picked", "success": "success", "reaching_wrong": "reached_wrong",
+           "picking_wrong": "picked_wrong", "success_wrong_object": "success_wrong_object",
+           "place_wrong_correct_object": "place_wrong"}
+
+
+def episode_seed(seed: int, repeat: int, variation_index: int, episode: int) -> int:
+    """A seed per rollout, apart from the collection seeds (`skills.collect.episode_seed`)."""
+    return 7_000_003 * (seed + 1) + 100_003 * repeat + 1_009 * variation_index + episode
+
+
+def evaluate_skill(policy, env, variations: list[str], episodes: int, repeats: int, seed: int, progress=None) -> dict:
+    """Rates (fractions) of every metric with `_std`, episodes, simulator aborts and, for a policy
+    that counts its compute (`compute_seconds`, `compute_steps`), `ms_per_step`."""
+    from skills.episodes import run_episode_retrying
+
+    per_repeat = {name: [] for name in METRICS}
+    sim_errors, start = 0, time.perf_counter()
+    for r in range(repeats):
+        outcomes = []
+        for v, variation in enumerate(variations):
+            for e in range(episodes):
+                episode, _, errors = run_episode_retrying(env, variation, episode_seed(seed, r, v, e), render=False,
+                                                          policy=policy)
+                outcomes.append(episode.outcome)
+                sim_errors += errors
+                if progress:
+                    progress(1)
+        for name, field in METRICS.items():
+            per_repeat[name].append(float(np.mean([getattr(o, field) for o in outcomes])))
+    result = {}
+    for name, rates in per_repeat.items():
+        result[name], result[f"{name}_std"] = float(np.mean(rates)), float(np.std(rates))
+    steps = getattr(policy, "compute_steps", 0)
+    result.update(episodes=episodes * len(variations) * repeats, repeats=repeats, variations=variations,
+                  sim_errors=sim_errors, seconds=time.perf_counter() - start,
+                  ms_per_step=1000 * policy.compute_seconds / steps if steps else None)
+    return result
+
+
+def markdown(result: dict, name: str) -> list[str]:
+    """The thesis' layout: one row, percentages mean ± std over the repeats."""
+    cell = lambda k: f"{100 * result[k]:.1f} ± {100 * result[k + '_std']:.1f}"
+    head = ["Reaching", "Picking", "Success", "Reaching Wrong", "Picking Wrong", "Success Wrong Obj.",
+            "Place Wrong Correct Obj."]
+    return ["| policy | " + " | ".join(head) + " |", "|---|" + "---|" * len(head),
+            f"| {name} | " + " | ".join(cell(k) for k in METRICS) + " |"]

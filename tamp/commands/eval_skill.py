@@ -1,0 +1,70 @@
+"""`tamp eval-skill`: single-step skill evaluation with the thesis' metrics."""
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, plugin_context, positive
+from tamp.exitcodes import SUCCESS
+
+
+def add_parser(sub) -> None:
+    from skills.sim import ENVS
+
+    p = add_subcommand(sub, "eval-skill", "evaluate a pick-and-place policy, one skill at a time",
+                       "Roll the policy out on fresh scenes (seeds unseen in training) of each variation, each "
+                       "rollout conditioned on a fresh Panda demonstration of its command, and report the thesis' "
+                       "metrics (Reaching, Picking, Success, Reaching / Picking Wrong, Success with Wrong Object, "
+                       "Place Wrong with Correct Object) as mean ± std over the repeats.")
+    p.add_argument("--policy", required=True, metavar="DIR|scripted",
+                   help="a policy checkpoint folder (tamp train-policy), or 'scripted' for the expert's upper bound")
+    p.add_argument("--env", choices=list(ENVS), required=True, help="the task")
+    p.add_argument("--variations", default="all", help="'all' or comma-separated 1-based indices or keys")
+    p.add_argument("--cubes", default="red,green,blue,yellow", help="(blocks) 3-6 cube colours")
+    p.add_argument("--episodes", type=positive(int), default=10, help="rollouts per variation and repeat")
+    p.add_argument("--repeats", type=positive(int), default=3, help="repeats (the std is over these)")
+    p.add_argument("--seed", type=int, default=0, help="seed of scenes and demonstrations")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_verbose(p)
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from tqdm import tqdm
+
+    from domains.blocksworld.tabletop import check_cubes
+    from skills.commands import select_variations
+    from skills.policy import make_policy
+    from skills.sim import make_env
+    from skills.skill_eval import evaluate_skill, markdown
+
+    cubes = [c.strip() for c in args.cubes.split(",")]
+    try:
+        variations = select_variations(args.env, args.variations, cubes)
+        if args.env == "blocks":
+            check_cubes(cubes)
+    except ValueError as e:
+        raise UsageError(str(e))
+    if args.policy == "scripted":
+        policy = make_policy("scripted")
+    else:
+        from skills.policy.occp.checkpoint import load_policy
+        load_policy(args.policy, args.env)  # a missing or foreign checkpoint fails here, before any simulation
+        policy = make_policy("occp", plugin_context(args, Path(args.policy)))
+    apply_verbose(args)
+    extra = {"cubes": cubes} if args.env == "blocks" else {}
+    env = make_env(args.env, robot="ur5e", **extra)
+    try:
+        total = len(variations) * args.episodes * args.repeats
+        with tqdm(total=total, desc="eval-skill", unit="episode", disable=args.json) as bar:
+            result = evaluate_skill(policy, env, variations, args.episodes, args.repeats, args.seed, bar.update)
+    finally:
+        env.close()
+    if args.json:
+        print(json.dumps(result))
+        return SUCCESS
+    print("\n".join(markdown(result, args.policy)))
+    ms = result["ms_per_step"]
+    print(f"{result['episodes']} episodes of {len(variations)} variation(s)"
+          + (f"; {ms:.1f} ms per policy step (detector + policy)" if ms is not None else ""))
+    return SUCCESS
