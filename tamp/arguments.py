@@ -110,6 +110,22 @@ def search_weight(args) -> float:
     return 2.0 if args.weight is None else args.weight
 
 
+def variations_and_cubes(env: str, spec: str, cubes_text: str) -> tuple[list[str], list[str]]:
+    """(the variation keys of `spec`, the cube colours of `cubes_text`) for `env`; UsageError for an
+    unknown variation or a bad cube set."""
+    from domains.blocksworld.tabletop import check_cubes
+    from skills.commands import select_variations
+
+    cubes = [c.strip() for c in cubes_text.split(",")]
+    try:
+        variations = select_variations(env, spec, cubes)
+        if env == "blocks":
+            check_cubes(cubes)
+    except ValueError as e:
+        raise UsageError(str(e))
+    return variations, cubes
+
+
 def add_verbose(p: argparse.ArgumentParser) -> None:
     p.add_argument("--verbose", action="store_true", help="show the simulator's start-up warnings")
 

@@ -23,6 +23,7 @@ from perception.cod.config import CODConfig
 from perception.cod.data import FrameSet
 from perception.cod.model import ConditionedDetector
 from planner.train_state import load_training_state, save_training_state
+from skills.demo_groups import make_groups, split_episodes
 
 
 @dataclass
@@ -49,37 +50,6 @@ def training_metadata(env: str, datasets, agent_frames_per_episode: int, frames:
     if init_from is not None:
         meta["init_from"] = str(init_from)
     return meta
-
-
-def split_episodes(frames: FrameSet, cfg: CODTrainConfig) -> tuple[np.ndarray, np.ndarray]:
-    """(train, validation) frame indices: held-out variations, else a seeded fraction of episodes."""
-    if cfg.holdout_variations:
-        val = np.isin(frames.variation, cfg.holdout_variations)
-    else:
-        episodes = np.unique(frames.episode)
-        rng = np.random.default_rng(cfg.seed)
-        held = rng.choice(episodes, min(len(episodes) - 1, max(1, round(len(episodes) * cfg.val_fraction))),  # one episode alone is trained on
-                          replace=False)
-        val = np.isin(frames.episode, held)
-    return np.flatnonzero(~val), np.flatnonzero(val)
-
-
-def make_groups(frames: FrameSet, indices: np.ndarray, per_demo: int, rng) -> list[tuple[int, np.ndarray]]:
-    """Shuffled (demonstration, agent frames) groups: the frames of each variation in chunks of
-    `per_demo`, each chunk with a random demonstration of that variation (frames of a variation
-    without any demonstration are left out)."""
-    demos_of: dict[str, np.ndarray] = {}
-    for v in np.unique(frames.demo_variation):
-        demos_of[v] = np.flatnonzero(frames.demo_variation == v)
-    groups = []
-    for v in np.unique(frames.variation[indices]):
-        if v not in demos_of:
-            continue
-        mine = rng.permutation(indices[frames.variation[indices] == v])
-        for i in range(0, len(mine), per_demo):
-            groups.append((int(rng.choice(demos_of[v])), mine[i:i + per_demo]))
-    order = rng.permutation(len(groups))
-    return [groups[i] for i in order]
 
 
 def batch_tensors(frames: FrameSet, groups, classes: int):

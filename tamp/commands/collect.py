@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive, variations_and_cubes
 from tamp.exitcodes import SUCCESS
 
 
@@ -50,19 +50,11 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from domains.blocksworld.tabletop import check_cubes
     from skills.collect import collect, env_args
-    from skills.commands import select_variations
 
     if args.out is None:
         raise UsageError("collect needs --out DATASET.hdf5")
-    cubes = [c.strip() for c in args.cubes.split(",")]
-    try:
-        variations = select_variations(args.env, args.variations, cubes)
-        if args.env == "blocks":
-            check_cubes(cubes)
-    except ValueError as e:
-        raise UsageError(str(e))
+    variations, cubes = variations_and_cubes(args.env, args.variations, args.cubes)
     apply_verbose(args)
     setup = env_args(args.env, args.robot, args.camera_size, not args.no_depth, args.eye_in_hand, cubes,
                      not args.no_render)

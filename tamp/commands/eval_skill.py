@@ -4,7 +4,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, plugin_context, positive
+from tamp.arguments import (add_subcommand, add_verbose, apply_verbose, plugin_context, positive,
+                            variations_and_cubes)
 from tamp.exitcodes import SUCCESS
 
 
@@ -32,19 +33,11 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     from tqdm import tqdm
 
-    from domains.blocksworld.tabletop import check_cubes
-    from skills.commands import select_variations
     from skills.policy import make_policy
     from skills.sim import make_env
     from skills.skill_eval import evaluate_skill, markdown
 
-    cubes = [c.strip() for c in args.cubes.split(",")]
-    try:
-        variations = select_variations(args.env, args.variations, cubes)
-        if args.env == "blocks":
-            check_cubes(cubes)
-    except ValueError as e:
-        raise UsageError(str(e))
+    variations, cubes = variations_and_cubes(args.env, args.variations, args.cubes)
     if args.policy == "scripted":
         policy = make_policy("scripted")
     else:

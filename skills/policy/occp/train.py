@@ -16,6 +16,7 @@ import numpy as np
 import torch
 
 from planner.train_state import load_training_state, save_training_state
+from skills.demo_groups import make_groups, split_episodes
 from skills.policy.occp.checkpoint import save_policy
 from skills.policy.occp.config import PolicyConfig
 from skills.policy.occp.data import PolicySteps
@@ -33,31 +34,6 @@ class PolicyTrainConfig:
     val_fraction: float = 0.1
     holdout_variations: list[str] = field(default_factory=list)
     seed: int = 0
-
-
-def split_episodes(steps: PolicySteps, cfg: PolicyTrainConfig) -> tuple[np.ndarray, np.ndarray]:
-    """(train, validation) sample indices: held-out variations, else a seeded fraction of episodes."""
-    if cfg.holdout_variations:
-        val = np.isin(steps.variation, cfg.holdout_variations)
-    else:
-        episodes = np.unique(steps.episode)
-        held = np.random.default_rng(cfg.seed).choice(  # one episode alone is trained on, not held out
-            episodes, min(len(episodes) - 1, max(1, round(len(episodes) * cfg.val_fraction))), replace=False)
-        val = np.isin(steps.episode, held)
-    return np.flatnonzero(~val), np.flatnonzero(val)
-
-
-def make_groups(steps: PolicySteps, indices: np.ndarray, per_demo: int, rng) -> list[tuple[int, np.ndarray]]:
-    """Shuffled (demonstration, samples) groups: each variation's samples in chunks of `per_demo`,
-    each chunk with a random demonstration of that variation."""
-    groups = []
-    for v in np.unique(steps.variation[indices]):
-        demos = np.flatnonzero(steps.demo_variation == v)
-        if not len(demos):
-            continue
-        mine = rng.permutation(indices[steps.variation[indices] == v])
-        groups += [(int(rng.choice(demos)), mine[i:i + per_demo]) for i in range(0, len(mine), per_demo)]
-    return [groups[i] for i in rng.permutation(len(groups))]
 
 
 def batch_of(steps: PolicySteps, groups, boxes: np.ndarray) -> dict:

@@ -1,0 +1,36 @@
+"""Training batches of demonstration-conditioned models (the detector, the policies): samples of
+agent episodes, each group of them with one demonstration of their command variation.
+
+Both functions take any sample set with `episode`, `variation` (per sample) and
+`demo_variation` (per demonstration) arrays, and a training configuration with `seed`,
+`val_fraction` and `holdout_variations`. Deterministic for a seed and an rng.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def split_episodes(samples, cfg) -> tuple[np.ndarray, np.ndarray]:
+    """(train, validation) sample indices: held-out variations, else a seeded fraction of whole
+    episodes (one episode alone is trained on, not held out)."""
+    if cfg.holdout_variations:
+        val = np.isin(samples.variation, cfg.holdout_variations)
+    else:
+        episodes = np.unique(samples.episode)
+        count = min(len(episodes) - 1, max(1, round(len(episodes) * cfg.val_fraction)))
+        val = np.isin(samples.episode, np.random.default_rng(cfg.seed).choice(episodes, count, replace=False))
+    return np.flatnonzero(~val), np.flatnonzero(val)
+
+
+def make_groups(samples, indices: np.ndarray, per_demo: int, rng) -> list[tuple[int, np.ndarray]]:
+    """Shuffled (demonstration, samples) groups: each variation's samples of `indices` in chunks of
+    `per_demo`, each chunk with a random demonstration of that variation (samples of a variation
+    without any demonstration are left out)."""
+    groups = []
+    for v in np.unique(samples.variation[indices]):
+        demos = np.flatnonzero(samples.demo_variation == v)
+        if not len(demos):
+            continue
+        mine = rng.permutation(indices[samples.variation[indices] == v])
+        groups += [(int(rng.choice(demos)), mine[i:i + per_demo]) for i in range(0, len(mine), per_demo)]
+    return [groups[i] for i in rng.permutation(len(groups))]
