@@ -214,7 +214,8 @@ def write_report(results: Path, out: Path | None = None, reference: Path | None 
     runs, unreadable = read_runs(results / "runs.jsonl")
     if unreadable:
         print(f"{results / 'runs.jsonl'}: {unreadable} line(s) could not be read and are left out", file=sys.stderr)
-    runs = [r for r in runs if r.get("size") is not None]
+    latest = {(r["problem"], r["config"]): r for r in runs}  # a pair rerun after an error: its last line
+    runs = [r for r in latest.values() if r.get("size") is not None]
     configs = sorted({r["config"] for r in runs}, key=config_order)
     sizes = sorted({r["size"] for r in runs})
     lo, hi = in_distribution

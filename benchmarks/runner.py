@@ -54,8 +54,8 @@ def parse_configurations(text: str, search: str = "astar") -> list[Configuration
     for item in filter(None, (s.strip() for s in text.split(","))):
         if item.startswith("hgn:"):
             path, _, steps = item[4:].rpartition("@") if "@" in item else (item[4:], "", "")
-            if steps and not steps.isdigit():
-                raise ValueError(f"bad HGN step count in '{item}' (expected hgn:PATH@M)")
+            if steps and not (steps.isdigit() and int(steps) > 0) or not path:
+                raise ValueError(f"bad HGN entry '{item}' (expected hgn:PATH or hgn:PATH@M, M >= 1)")
             steps_n = int(steps) if steps else None
             folder = Path(path).name
             label = (folder if folder.startswith("hgn") else f"hgn-{folder}") + (f"@{steps_n}" if steps_n else "")
@@ -145,13 +145,20 @@ def drop_torn_line(runs_file: Path) -> int:
     return len(data) - keep
 
 
+class ResultsBusy(Exception):
+    """Another process holds a results folder's lock."""
+
+
 @contextmanager
 def results_lock(out: Path):
-    """Hold OUT/.lock for a benchmark's whole run; BlockingIOError if another process holds it (two
+    """Hold OUT/.lock for a benchmark's whole run; ResultsBusy if another process holds it (two
     runs on one folder would run every pair twice)."""
     out.mkdir(parents=True, exist_ok=True)
     with open(out / ".lock", "a") as f:
-        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ResultsBusy(str(out)) from None
         try:
             yield
         finally:

@@ -44,6 +44,17 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def _readable(file: Path) -> bool:
+    """Whether `file` is a readable safetensors file."""
+    from safetensors import SafetensorError, safe_open
+
+    try:
+        with safe_open(str(file), "pt"):
+            return True
+    except (SafetensorError, OSError, ValueError):
+        return False
+
+
 def weights_file(path: Path) -> Path:
     """The weights that belong to `path`/config.json (see the module docstring)."""
     try:
@@ -55,8 +66,8 @@ def weights_file(path: Path) -> Path:
     for name in (WEIGHTS, NEXT_WEIGHTS):
         if (path / name).exists() and _sha256(path / name) == expected:
             return path / name
-    if not (path / WEIGHTS).exists():
-        return path / WEIGHTS  # reported as missing
+    if not (path / WEIGHTS).exists() or not _readable(path / WEIGHTS):
+        return path / WEIGHTS  # reported as missing, or as corrupt, by the loader
     raise CheckpointError(f"{WEIGHTS} is not the one config.json names (its SHA-256 differs): "
                           "replaced by hand, or damaged", str(path / WEIGHTS))
 
@@ -81,7 +92,8 @@ def read_checkpoint_config(path: str | Path, fmt: str, what: str) -> dict:
 
 
 def load_weights(model, path: str | Path):
-    """Load `path`/model.safetensors into `model` (strict), flush subnormal weights, eval mode."""
+    """Load the weights of checkpoint folder `path` (`weights_file`) into `model` (strict), flush
+    subnormal weights, eval mode."""
     from safetensors import SafetensorError
     from safetensors.torch import load_file
 

@@ -26,12 +26,11 @@ from pddl.requirements import Requirements
 
 from planner.errors import PlanningInputError, PlanningWarning, UnsupportedFeatureError
 from planner.pddl_check import check_domain, check_problem
-from planner.pddl_lenient import lenient_domain, root_type_untyped
+from planner.pddl_lenient import ROOT_TYPE, lenient_domain, root_type_untyped
 from planner.task import Task
 
 SUPPORTED_REQUIREMENTS = {Requirements.STRIPS, Requirements.TYPING, Requirements.NEG_PRECONDITION,
                           Requirements.EQUALITY, Requirements.ACTION_COSTS}
-ROOT_TYPE = "object"
 IMPLIED_BY_COSTS = ":numeric-fluents"
 
 

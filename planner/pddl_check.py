@@ -1,7 +1,7 @@
 """Declaration checks of a parsed domain and problem: what the `pddl` package accepts but is not
-well-formed PDDL, each reported as one `PlanningInputError` at the first place it occurs.
+well-formed PDDL, each reported as one `PlanningInputError` naming the place where it occurs.
 
-Checked: action names are unique; every predicate an action, the initial state or the goal uses
+Checked (actions and objects in name order): action names are unique; every predicate an action, the initial state or the goal uses
 is declared, with its declared arity; every type an action parameter, a constant or an object
 names is declared; every object an initial fact or the goal names is a declared object or
 constant. (Type compatibility of arguments is left to grounding, as Fast Downward leaves it.)
@@ -15,8 +15,8 @@ from pddl.logic.predicates import EqualTo, Predicate
 from pddl.logic.terms import Constant, Variable
 
 from planner.errors import PlanningInputError
+from planner.pddl_lenient import ROOT_TYPE, strip_comments
 
-ROOT_TYPE = "object"
 
 
 def locate(text: str, pattern: str, after: str | None = None) -> tuple[int | None, int | None]:
@@ -55,7 +55,7 @@ def _atoms(formula):
 def check_domain(domain, text: str, file: str) -> None:
     """Unique action names, declared types and predicates with their arities in `domain`."""
     seen = set()
-    for m in re.finditer(r"\(\s*:action\s+([^\s()]+)", text):
+    for m in re.finditer(r"\(\s*:action\s+([^\s()]+)", strip_comments(text)):
         if m.group(1) in seen:
             line, col = position(text, m.start())
             raise PlanningInputError(f"action '{m.group(1)}' is defined twice", file, line, col)

@@ -31,17 +31,17 @@ def lenient_domain(text: str, file: str) -> str:
 
 def _complete_actions(text: str) -> str:
     """Each `(:action ...)` with an empty `:precondition (and)` / `:effect (and)` where it has none."""
-    out, start = [], 0
-    for m in re.finditer(r"\(\s*:action(?![\w-])", text):
-        span = _section(_strip_comments(text[m.start():]), ":action")
+    out, start, bare_text = [], 0, strip_comments(text)
+    for m in re.finditer(r"\(\s*:action(?![\w-])", bare_text):
+        span = _section(bare_text[m.start():], ":action")
         if span is None or m.start() < start:
             continue
         body = text[m.start():m.start() + span[1]]
-        bare = _strip_comments(body)
+        bare = bare_text[m.start():m.start() + span[1]]
         if ":effect" not in bare:
             body = body[:-1] + " :effect (and))"
         if ":precondition" not in bare:
-            at = _strip_comments(body).index(":effect")
+            at = strip_comments(body).index(":effect")
             body = body[:at] + ":precondition (and) " + body[at:]
         out.append(text[start:m.start()] + body)
         start = m.start() + span[1]
@@ -50,9 +50,9 @@ def _complete_actions(text: str) -> str:
 
 def root_type_untyped(text: str) -> str:
     """`text` with each `- object` outside the `(:types ...)` section blanked (same length)."""
-    span = _section(_strip_comments(text), ":types") or (0, 0)
+    span = _section(strip_comments(text), ":types") or (0, 0)
     blank = lambda m: " " * len(m.group(0))
-    pattern = r"-\s*object(?![\w-])"
+    pattern = r"(?<![\w-])-\s*object(?![\w-])"
     return re.sub(pattern, blank, text[:span[0]]) + text[span[0]:span[1]] + re.sub(pattern, blank, text[span[1]:])
 
 
@@ -69,15 +69,16 @@ def _section(text: str, keyword: str) -> tuple[int, int] | None:
     return None
 
 
-def _strip_comments(text: str) -> str:
+def strip_comments(text: str) -> str:
+    """`text` with each `;` comment blanked (same length: positions stay)."""
     return re.sub(r";[^\n]*", lambda m: " " * len(m.group(0)), text)
 
 
 def _fix_types(text: str, file: str) -> str:
-    span = _section(_strip_comments(text), ":types")
+    span = _section(strip_comments(text), ":types")
     if span is None:
         return text
-    body = _strip_comments(text)[span[0]:span[1]]
+    body = strip_comments(text)[span[0]:span[1]]
     tokens = body.strip()[1:-1].split()[1:]  # drop "(" ")" and ":types"
     if "(" in body[1:-1] or ")" in body[1:-1]:
         return text  # `either` in a type list: left to the parser
@@ -111,9 +112,9 @@ def _fix_types(text: str, file: str) -> str:
 
 
 def _add_action_costs(text: str, file: str) -> str:
-    if "total-cost" not in _strip_comments(text) or ":action-costs" in text:
+    if not re.search(r"(?<![\w-])total-cost(?![\w-])", strip_comments(text)) or ":action-costs" in text:
         return text
-    span = _section(_strip_comments(text), ":requirements")
+    span = _section(strip_comments(text), ":requirements")
     warnings.warn(PlanningWarning(f"{file}: the total-cost function is used without :action-costs among the "
                                   "requirements; assuming it"))
     if span is None:  # no requirements section: add one after the domain's name

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import itertools
 import math
 from pathlib import Path
 
@@ -148,14 +149,20 @@ def add_plugin_arguments(p: argparse.ArgumentParser) -> None:
                    help="checkpoint of a learned perception (default: its shipped one)")
 
 
+DEMONSTRATION_SEEDS = 900_000_000  # collection uses seed * 1000003 + i: far from these for small seeds
+
+
 def plugin_context(args, model: Path | None = None) -> dict:
     """The context every plug-in is made with (see `perception/__init__.py`): the named
-    checkpoint, a demonstration maker (the scripted Panda on a fresh random scene), seed and
-    camera size."""
+    checkpoint, a demonstration maker (the scripted Panda on a fresh random scene at each call),
+    seed and camera size."""
     seed, camera_size = getattr(args, "seed", 0), getattr(args, "camera_size", 128)
+    made = itertools.count()
 
     def demonstration(variation, cubes, frames, size):
+        """A fresh demonstration at every call (its own scene), from seeds apart from collection's."""
         from skills.demonstrations import demonstrate
-        return demonstrate(variation, cubes, seed=seed + 1, frames=frames, size=size, camera_size=camera_size)
+        return demonstrate(variation, cubes, seed=DEMONSTRATION_SEEDS + 1_009 * seed + next(made), frames=frames,
+                           size=size, camera_size=camera_size)
 
     return {"model": model, "demonstration": demonstration, "seed": seed, "camera_size": camera_size}

@@ -6,7 +6,7 @@ import shutil
 import pytest
 
 from benchmarks.report import cell_values, load_reference, markdown_table, table, write_report
-from benchmarks.runner import Configuration, parse_configurations, results_lock, run_benchmark
+from benchmarks.runner import Configuration, ResultsBusy, parse_configurations, results_lock, run_benchmark
 from conftest import reference
 
 
@@ -33,6 +33,9 @@ def test_configurations_parse_names_models_and_steps():
                                    "checkpoints/hgn-blocksworld-opt", "--hgn-steps", "5"]
     with pytest.raises(ValueError, match="duplicate"):
         parse_configurations("hmax,hmax")
+    for bad in ("hgn:", "hgn:m@0", "hgn:m@x"):
+        with pytest.raises(ValueError, match="bad HGN entry"):
+            parse_configurations(bad)
 
 
 def test_a_torn_last_line_is_cut_and_its_run_redone(tiny_problems, tmp_path, capsys):
@@ -50,7 +53,7 @@ def test_a_torn_last_line_is_cut_and_its_run_redone(tiny_problems, tmp_path, cap
 
 def test_a_second_benchmark_on_one_folder_is_refused(tmp_path):
     with results_lock(tmp_path / "results"):
-        with pytest.raises(BlockingIOError):
+        with pytest.raises(ResultsBusy):
             with results_lock(tmp_path / "results"):
                 pass
     with results_lock(tmp_path / "results"):  # released
@@ -127,7 +130,8 @@ def test_table_statistics_on_a_handmade_file():
 def test_report_has_the_thesis_tables_and_reference_comparison(tmp_path):
     res = tmp_path / "res"
     res.mkdir()
-    (res / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in HANDMADE))
+    failed_start = {**run_line("bw-05-00", 5, "hadd", False, None, 0, 0), "status": "error"}  # redone below
+    (res / "runs.jsonl").write_text("".join(json.dumps(r) + "\n" for r in [failed_start] + HANDMADE))
     ref = tmp_path / "summary.csv"
     with open(ref, "w", newline="") as f:
         w = csv.writer(f)
@@ -140,6 +144,7 @@ def test_report_has_the_thesis_tables_and_reference_comparison(tmp_path):
                     "Out-of-distribution: Ratio of problems solved"):
         assert f"## {heading}" in text
     # hadd: lengths 10/10, 14/12, 30/28 -> mean gap (1 + 7/6 + 15/14) / 3; expansions 20/40 on bw-05-00
+    assert "| 5 | **1.00** | 0.50 |" in text  # the error line of a pair redone later is left out
     assert f"| hadd | astar-hadd | 3/3 | {(1 + 14 / 12 + 30 / 28) / 3:.3f} | 0.500 | 2.0 |" in text
     assert "| lmcut | astar-lmcut | 1/3 | 1.000 | 2.000 | 4.0 |" in text
     assert (res / "coverage.png").exists() and (res / "in-distribution-coverage.csv").exists()

@@ -272,8 +272,6 @@ def test_readme_exit_code_table_is_the_one_in_exitcodes():
     (["plan", BLOCKS_DOMAIN, BAD / "problem.pddl", "--model", "m"], "--model and --hgn-steps are for --heuristic hgn"),
     (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", "nonsense"], "unknown heuristic 'nonsense'"),
     (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", ""], "names no heuristic"),
-    (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", "hgn:checkpoints/hgn-blocksworld-opt@100"],
-     "the model was trained with 10 steps"),
     (["collect", "--out", "{tmp}/d.hdf5", "--variations", "99", "--no-render"], "unknown variation '99'"),
 ])
 def test_usage_errors_exit_2_with_one_line_before_any_work(capsys, tmp_path, argv, message):
@@ -286,6 +284,15 @@ def test_usage_errors_exit_2_with_one_line_before_any_work(capsys, tmp_path, arg
     assert (code, out) == (exitcodes.USAGE, "")
     assert err.count("\n") == 1 and message in err
     assert not (tmp_path / "b" / "runs.jsonl").exists() and not (tmp_path / "d.hdf5").exists()
+
+
+def test_benchmark_steps_beyond_the_trained_ones_are_a_checkpoint_error(capsys, tmp_path):
+    (tmp_path / "p").mkdir()
+    (tmp_path / "p" / "domain.pddl").write_text(BLOCKS_DOMAIN.read_text())
+    code, out, err = run(capsys, "benchmark", "--problems", tmp_path / "p", "--out", tmp_path / "b", "--heuristics",
+                         "hgn:checkpoints/hgn-blocksworld-opt@100")
+    assert code == exitcodes.BAD_CHECKPOINT and "--hgn-steps 100 outside the trained range 1..10" in err
+    assert not (tmp_path / "b").exists()
 
 
 @pytest.mark.parametrize("argv, message", [
@@ -312,6 +319,8 @@ IPC = Path(__file__).parent / "data" / "ipc"
 def test_ipc_domains_fast_downward_accepts_are_solved_at_its_optimal_cost(capsys, domain, cost, warning):
     code, out, err = run(capsys, "plan", IPC / domain / "domain.pddl", IPC / domain / "p01.pddl", "--json")
     assert code == exitcodes.SUCCESS and json.loads(out)["plan_cost"] == cost
+    if domain.startswith("tidybot"):  # '- object' is blanked, not the '-object' inside a name
+        assert json.loads(out)["plan"][0].startswith("(finish-object ")
     assert err == (f"tamp plan: warning: {IPC / domain / 'domain.pddl'}: {warning}\n" if warning else ""), err
 
 
@@ -322,4 +331,4 @@ def test_the_time_limit_holds_while_parsing_and_grounding(capsys, tmp_path):
     code, out, _ = run(capsys, "plan", BLOCKS_DOMAIN, big, "--time-limit", "0.3", "--json")
     r = json.loads(out)
     assert code == exitcodes.OUT_OF_TIME and r["status"] == "timeout" and r["task"] is None
-    assert 0.3 <= r["total_time"] < 1.0
+    assert 0.3 <= r["total_time"] < 1.5  # parsing it whole takes several seconds

@@ -246,22 +246,24 @@ def test_init_from_starts_from_the_given_weights(tmp_path):
     assert not all(torch.equal(w0, wf) for w0, wf in zip(start.state_dict().values(), fresh.state_dict().values()))
 
 
-def test_a_free_slot_command_has_every_free_slot_as_its_place():
-    from perception.cod.data import frame_labels
-    from skills.episodes import object_labels, start_episode
+def test_a_free_slot_command_has_every_slot_free_at_the_start_as_its_place():
+    from perception.cod.data import episode_labels
+    from skills.episodes import object_labels
     from skills.sim import make_env
 
     env = make_env("blocks", cubes=["red", "green", "blue"], seed=0)
     try:
-        command = start_episode(env, "blocks/red/slot", seed=4)
-        attrs = {"variation": "blocks/red/slot", "labels": object_labels(env, command)}
-        labels = dict(zip(env.object_names(), frame_labels(env, attrs)))
-        free = env.free_slots(ignore=["red"])
-        assert command.place in free and len(free) >= 3
-        assert {n for n, l in labels.items() if l == "target-place"} == set(free)
+        env.set_scene([["red"], ["green", "blue"]], ["slot0", "slot1"])  # red alone on slot0
+        env.reset()
+        first = env.flat_state()
+        attrs = {"variation": "blocks/red/slot", "labels": object_labels(env, Command("blocks", "red", "slot3"))}
+        env.set_object_pose("red", (0.0, 0.0, 1.1))  # a later frame: red lifted, slot0 empty
+        labels = dict(zip(env.object_names(), episode_labels(env, first, attrs)))
+        assert {n for n, l in labels.items() if l == "target-place"} == {"slot2", "slot3", "slot4", "slot5"}
+        assert labels["slot0"] == labels["slot1"] == "no-target-place"  # red's own slot was not free
         assert labels["red"] == "target" and {labels["green"], labels["blue"]} == {"no-target"}
         cube_attrs = {"variation": "blocks/red/green", "labels": object_labels(env, Command("blocks", "red", "green"))}
-        assert frame_labels(env, cube_attrs) == cube_attrs["labels"]
+        assert episode_labels(env, first, cube_attrs) == cube_attrs["labels"]
     finally:
         env.close()
 

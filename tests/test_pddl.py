@@ -121,3 +121,8 @@ def test_actions_without_precondition_or_effect_ground(tmp_path):
     ops = task.op_index()
     assert sorted(ops) == ["(idle)", "(make-q)"]
     assert len(task.pre(ops["(make-q)"])) == 0 and len(task.add(ops["(idle)"])) == len(task.delete(ops["(idle)"])) == 0
+
+
+def test_a_commented_out_action_is_no_duplicate(tmp_path):
+    text = DOMAIN_OK.replace("(:action a", "; (:action a :parameters (?x) :effect (q ?x))\n  (:action a")
+    assert load_task(_write(tmp_path, "d.pddl", text), _write(tmp_path, "p.pddl", PROBLEM_OK)).n_ops == 1

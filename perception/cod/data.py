@@ -25,7 +25,7 @@ from skills.render_cache import cached
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"  # skills.demonstrations.DEMONSTRATOR
 REACHING_PHASES = ("approach", "descend", "grasp")  # the skill's reaching part; the rest is placing
 MAX_BOXES = 16
-LABELS_VERSION = 2  # 2: every free slot is a slot command's target place (cached frames re-render)
+LABELS_VERSION = 3  # 2: every free slot is a slot command's target place; 3: free at the episode's start
 MIN_BOX_SIDE = 2.0  # pixels: smaller projected boxes (far out of view, clipped) are dropped
 
 
@@ -83,23 +83,25 @@ def add_episode(out: dict, env, robot: str, index: int, states, phases, attrs: d
         out.setdefault("demo_variation", []).append(attrs["variation"])
         return
     reaching = [PHASES.index(p) for p in REACHING_PHASES]
+    names = episode_labels(env, states[0], attrs)
     for t in frame_indices(len(states), agent_frames):
         env.restore_state(states[t])
-        boxes, labels = _labelled_boxes(env.ground_truth_boxes("front"), frame_labels(env, attrs), image_size)
+        boxes, labels = _labelled_boxes(env.ground_truth_boxes("front"), names, image_size)
         for key, value in (("images", env.camera_image("front", depth=False)["rgb"]), ("boxes", boxes),
                            ("labels", labels), ("reaching", int(phases[t]) in reaching), ("episode", index),
                            ("variation", attrs["variation"])):
             out.setdefault(key, []).append(value)
 
 
-def frame_labels(env, attrs: dict) -> list[str]:
-    """The box labels of the env's current state: the episode's, except that a command to put a
-    cube on any free slot has every slot no other cube stands on as its target place (the
-    demonstration cannot tell which slot the expert happened to take, and any one does)."""
-    _, pick, place = attrs["variation"].split("/")
+def episode_labels(env, first_state, attrs: dict) -> list[str]:
+    """The box labels of an episode: its own, except that a command to put a cube on any free
+    slot has every slot free at the episode's start as its target place (the demonstration
+    cannot tell which one the expert happened to take, and any one does). Restores `first_state`."""
+    _, _, place = attrs["variation"].split("/")
     if place != "slot":
         return list(attrs["labels"])
-    free = set(env.free_slots(ignore=[pick]))
+    env.restore_state(first_state)
+    free = set(env.free_slots())
     return ["target-place" if name in free else label if not name.startswith("slot") else "no-target-place"
             for name, label in zip(env.object_names(), attrs["labels"])]
 

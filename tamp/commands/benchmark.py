@@ -7,7 +7,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, positive, size_range
+from tamp.arguments import UsageError, add_subcommand, output_folder, positive, size_range
 from tamp.exitcodes import SUCCESS
 
 
@@ -28,7 +28,7 @@ def add_parser(sub) -> None:
     p.add_argument("--jobs", type=positive(int), default=1, help="runs at the same time")
     p.add_argument("--executor", choices=["local", "ray"], default="local", help="where runs execute")
     p.add_argument("--address", default=None, help="Ray cluster address HOST:PORT (default: start a local Ray)")
-    p.add_argument("--out", type=Path, help="results folder (required)")
+    p.add_argument("--out", type=output_folder, help="results folder (required)")
     p.set_defaults(run=run)
     nested = p.add_subparsers(dest="action", metavar="{report}")
     r = add_subcommand(nested, "report", "write the tables, CSVs and plots of a results folder")
@@ -43,9 +43,9 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from benchmarks.runner import parse_configurations, results_lock, run_benchmark
+    from benchmarks.runner import ResultsBusy, parse_configurations, results_lock, run_benchmark
     from planner.errors import PlanningInputError
-    from planner.hgn.checkpoint import read_config
+    from planner.hgn.checkpoint import CheckpointError, read_config
 
     if args.problems is None or args.out is None:
         raise UsageError("tamp benchmark needs --problems DIR and --out DIR")
@@ -59,12 +59,13 @@ def run(args) -> int:
         if c.model:  # a bad model or step count fails here, once, not in every run
             trained = read_config(c.model)["model"].get("steps")
             if c.steps and trained and c.steps > trained:
-                raise UsageError(f"--heuristics: {c.name}: the model was trained with {trained} steps")
+                raise CheckpointError(f"--heuristics {c.name}: --hgn-steps {c.steps} outside the trained range "
+                                      f"1..{trained}", str(c.model))
     try:
         with results_lock(args.out):
             new = run_benchmark(args.problems, configs, args.out, args.time_limit, args.memory_limit, args.jobs,
                                 args.executor, args.address)
-    except BlockingIOError:
+    except ResultsBusy:
         raise UsageError(f"another tamp benchmark is writing to {args.out} (it holds {args.out / '.lock'})") from None
     print(f"{len(new)} runs appended to {args.out / 'runs.jsonl'}")
     return SUCCESS

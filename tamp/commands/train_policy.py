@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, output_folder, positive
 from tamp.exitcodes import SUCCESS
 
 
@@ -24,7 +24,7 @@ def add_parser(sub) -> None:
                    help="agent and demonstrator datasets (tamp collect, --no-render is enough)")
     p.add_argument("--cod", type=Path, default=None, metavar="DIR",
                    help="the detector whose boxes the policy is fed (required unless -gt-bb or mosaic)")
-    p.add_argument("--out", type=Path, required=True, help="checkpoint folder")
+    p.add_argument("--out", type=output_folder, required=True, help="checkpoint folder")
     p.add_argument("--action-repeat", type=positive(int), default=d.action_repeat,
                    help="control steps per policy step (20 Hz control / repeat = the policy's rate)")
     p.add_argument("--epochs", type=positive(int), default=10, help="passes over the training samples")
@@ -51,10 +51,17 @@ def run(args) -> int:
     needs_detector = model_cfg.base != "mosaic" and not model_cfg.gt_boxes
     if needs_detector and args.cod is None:
         raise UsageError(f"--variant {args.variant} is fed the detector's boxes: give --cod DIR")
+    if not needs_detector and args.cod is not None:
+        raise UsageError(f"--variant {args.variant} sees no detector boxes: --cod is for the others")
     detector = None
     if needs_detector:  # checked before any rendering
         from perception.cod.checkpoint import load_detector
         detector, _ = load_detector(args.cod, args.env)
+        theirs = (detector.config.image_size, detector.config.demo_frames, detector.config.demo_size)
+        ours = (model_cfg.image_size, model_cfg.demo_frames, model_cfg.demo_size)
+        if theirs != ours:
+            raise UsageError(f"--cod {args.cod}: image size, demonstration frames and size {theirs}, "
+                             f"the policy's {ours}")
     apply_verbose(args)
     episodes = check_datasets(args.data, args.env)
     with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:

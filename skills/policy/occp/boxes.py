@@ -27,7 +27,11 @@ def detector_boxes(steps, detector, progress=None) -> np.ndarray:
     out = np.full((len(steps), 2, 4), np.nan, np.float32)
     for i, (image, variation) in enumerate(zip(steps.images, steps.variation)):
         if variation not in embeddings:
-            clip = steps.demos[int(np.flatnonzero(steps.demo_variation == variation)[0])]
+            demos = np.flatnonzero(steps.demo_variation == variation)
+            if not len(demos):
+                from skills.errors import DatasetError
+                raise DatasetError(f"no successful demonstration of {variation} among the datasets")
+            clip = steps.demos[int(demos[0])]
             with torch.inference_mode():
                 embeddings[variation] = detector.embed_demo(
                     torch.from_numpy(clip).permute(0, 3, 1, 2)[None].float() / 255)[0]

@@ -8,7 +8,7 @@ proprioception (joint positions, gripper joint positions, end-effector position)
 acts (`enable.placing_labels`: placing from the step after the expert's first gripper close),
 and the action label: the mean of the expert's arm actions over the `repeat` steps (repeating
 it moves the arm as the expert did) and the expert's gripper command at the last of them.
-Demonstrator (Panda) episodes give one clip each, as for the detector. Frames are rendered
+Failed expert episodes are left out. Demonstrator (Panda) episodes give one clip each, as for the detector. Frames are rendered
 once and cached (`skills.render_cache`).
 """
 from __future__ import annotations
@@ -74,7 +74,7 @@ def render_steps(path: Path, image_size: int, repeat: int, demo_frames: int, dem
                 if attrs.get("success", True):
                     out.setdefault("demos", []).append(render_clip(env, ep["states"], demo_frames, demo_size))
                     out.setdefault("demo_variation", []).append(attrs["variation"])
-            else:
+            elif attrs.get("success", True):  # a failed expert episode is not cloned
                 _add_agent_episode(out, env, index, ep, image_size, repeat)
             if progress:
                 progress(1)
