@@ -137,7 +137,8 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
 
 def sample_sheet(sample: dict, size: int = 192) -> np.ndarray:
     """One image: the demonstration's frames on the first row, the agent frames with their top
-    target and target-place boxes below (2 rows), each resized to `size` pixels."""
+    target and target-place boxes below in rows as wide as the widest (about half of them a
+    row), each resized to `size` pixels."""
     from skills.replay import draw_boxes, resize
 
     demo = [resize(f, size) for f in sample["demo"]]

@@ -8,6 +8,8 @@ then): the front image, proprioception and the boxes the variant sees (the detec
 target and place boxes, or the ground truth for -gt-bb) give the mixture; the action taken is
 its mode, repeated until the next policy step; the enable signal picks the module. The skill is
 done once the placing module has opened the gripper again for `RELEASE_STEPS` policy steps.
+The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
+where training ran) unless one is given.
 """
 from __future__ import annotations
 

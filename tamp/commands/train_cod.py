@@ -32,7 +32,8 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
     p.add_argument("--cache", type=Path, default=Path("runs/cod-frames"), help="rendered frames, per dataset")
     p.add_argument("--init-from", type=Path, default=None, metavar="DIR",
-                   help="start from this detector's weights and architecture, e.g. to train on relabelled or more data")
+                   help="start from this detector's weights (its --variant, --width and --image-size must be the ones given), "
+                        "e.g. to train on relabelled or more data")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
     add_verbose(p)
     p.set_defaults(run=run)
