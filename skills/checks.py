@@ -6,7 +6,9 @@ horizontal plane while no more than 1 cm above its top (the height condition
 keeps passing over it, or picking the cube on top of it, from counting);
 *picked* when it was reached and then lifted more than 5 cm above its start
 height; *success* when, at the end, the
-target rests at the commanded place and is not held. The "wrong" metrics
+target rests at the commanded place and is not held. A command to put a cube
+on a free slot is met on any slot free at the start (its `place` names the
+one the expert takes; the demonstration of the variation cannot tell which). The "wrong" metrics
 apply the same tests to every other movable object; *place wrong* is a
 picked target that ends released somewhere other than the place.
 """
@@ -44,8 +46,8 @@ class EpisodeMonitor:
     def __init__(self, env, command: Command):
         self.env, self.command = env, command
         self.start_z = {n: env.object_pose(n)[0][2] for n in env.movable}
-        self.at_place_before = {n: env.at_place(n, command.place) for n in env.movable
-                                if n not in (command.pick, command.place)}
+        self.places = env.free_slots() if command.place_kind == "slot" else [command.place]
+        self.at_place_before = {n: self._at_a_place(n) for n in env.movable if n not in (command.pick, command.place)}
         self.reached: set[str] = set()
         self.picked: set[str] = set()
         self.outcome = SkillOutcome()
@@ -64,16 +66,19 @@ class EpisodeMonitor:
                 self.picked.add(name)
         self.outcome.steps += 1
 
+    def _at_a_place(self, name: str) -> bool:
+        return any(self.env.at_place(name, p) for p in self.places)
+
     def finish(self) -> SkillOutcome:
         out, pick, place = self.outcome, self.command.pick, self.command.place
         others = [n for n in self.env.movable if n not in (pick, place)]
         held = {n for n in self.env.movable if self.env.is_grasping(n)}
         out.reached = pick in self.reached
         out.picked = pick in self.picked
-        out.success = self.env.at_place(pick, place) and pick not in held
+        out.success = self._at_a_place(pick) and pick not in held
         out.reached_wrong = any(n in self.reached for n in others)
         out.picked_wrong = any(n in self.picked for n in others)
-        out.success_wrong_object = any(self.env.at_place(n, place) and not self.at_place_before[n]
+        out.success_wrong_object = any(self._at_a_place(n) and not self.at_place_before[n]
                                        and n not in held for n in others)
         out.place_wrong = out.picked and not out.success and pick not in held
         return out

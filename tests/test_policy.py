@@ -295,3 +295,20 @@ def test_the_skill_metrics_count_right_and_wrong_policies_exactly():
     assert rates(runs["object"]) == (0, 0, 0, 1, 1, 1, 0)
     assert rates(runs["place"]) == (1, 1, 0, 0, 0, 0, 1)
     assert runs["expert"]["success_std"] == 0 and runs["expert"]["episodes"] == 2
+
+
+def test_a_free_slot_command_succeeds_on_any_slot_free_at_the_start():
+    from skills.commands import Command
+    from skills.episodes import execute_command
+    from skills.sim import make_env
+
+    env = make_env("blocks", cubes=["red", "green", "blue"], seed=0)
+    try:
+        for goes_to, success in (("slot4", True), ("blue", False)):  # another free slot; onto a cube
+            env.set_scene([["red"], ["green", "blue"]], ["slot0", "slot1"])
+            env.reset()
+            policy = _Swapped(lambda c: Command(c.env, c.pick, goes_to))
+            outcome = execute_command(env, Command("blocks", "red", "slot3"), policy)
+            assert (outcome.picked, outcome.success, outcome.place_wrong) == (True, success, not success)
+    finally:
+        env.close()
