@@ -93,6 +93,7 @@ def main() -> None:
     ap.add_argument("--time-limit", type=float, default=30.0, help="seconds per planner and problem")
     ap.add_argument("--domains", default=",".join(DOMAINS), help="comma-separated domain folders")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "ipc" / "results")
+    ap.add_argument("--table-only", action="store_true", help="write the table of the runs done so far, run nothing")
     opts = ap.parse_args()
     opts.out.mkdir(parents=True, exist_ok=True)
     runs = opts.out / "runs.jsonl"
@@ -102,6 +103,8 @@ def main() -> None:
     for domain in opts.domains.split(","):
         for dom_file, prob_file in problem_pairs(opts.benchmarks / domain, opts.problems):
             key = (domain, prob_file.stem)
+            if key not in done and opts.table_only:
+                continue
             if key not in done:
                 done[key] = {"domain": domain, "problem": prob_file.stem, "time_limit": opts.time_limit,
                              "fd": fast_downward(dom_file, prob_file, opts.time_limit),
