@@ -55,3 +55,11 @@ def load_training_state(path: Path, model, opt, sched) -> dict | None:
         raise CheckpointError(f"corrupt or foreign training state ({first}); delete it or pass --no-resume",
                               str(file))
     return meta["info"]
+
+
+def warmup_cosine(opt, warmup_steps: int, total_steps: int):
+    """A LambdaLR scheduler: linear warm-up over `warmup_steps`, then cosine decay to 0 at `total_steps`."""
+    import math
+
+    return torch.optim.lr_scheduler.LambdaLR(opt, lambda s: min(1.0, (s + 1) / warmup_steps)
+                                             * 0.5 * (1 + math.cos(math.pi * min(s, total_steps) / total_steps)))

@@ -22,7 +22,7 @@ from perception.cod.checkpoint import save_detector
 from perception.cod.config import CODConfig
 from perception.cod.data import FrameSet
 from perception.cod.model import ConditionedDetector
-from planner.train_state import load_training_state, save_training_state
+from planner.train_state import load_training_state, save_training_state, warmup_cosine
 from skills.demo_groups import make_groups, split_episodes
 
 
@@ -131,8 +131,7 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
                         / cfg.demos_per_batch)
     total_steps = max(1, batches * cfg.epochs)
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay, foreach=True)
-    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: min(1.0, (s + 1) / cfg.warmup_steps)
-                                              * 0.5 * (1 + math.cos(math.pi * min(s, total_steps) / total_steps)))
+    sched = warmup_cosine(opt, cfg.warmup_steps, total_steps)
     info = {"epoch": 0, "best_val": float("inf"), "history": [], "train_seconds": 0.0}
     state_dir = out / ".train-state"
     if resume:

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from planner.train_state import load_training_state, save_training_state
+from planner.train_state import load_training_state, save_training_state, warmup_cosine
 from skills.demo_groups import make_groups, split_episodes
 from skills.policy.occp.checkpoint import save_policy
 from skills.policy.occp.config import PolicyConfig
@@ -75,8 +75,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
                         / cfg.demos_per_batch)
     total_steps = max(1, batches * cfg.epochs)
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    sched = torch.optim.lr_scheduler.LambdaLR(opt, lambda s: min(1.0, (s + 1) / cfg.warmup_steps)
-                                              * 0.5 * (1 + math.cos(math.pi * min(s, total_steps) / total_steps)))
+    sched = warmup_cosine(opt, cfg.warmup_steps, total_steps)
     info = {"epoch": 0, "best_val": float("inf"), "history": [], "train_seconds": 0.0}
     if resume:
         info = load_training_state(out / ".train-state", model, opt, sched) or info
