@@ -6,6 +6,7 @@ deviation over the repeats.
 from __future__ import annotations
 
 import time
+import zlib
 
 import numpy as np
 
@@ -15,37 +16,50 @@ METRICS = {"reaching": "reached", "picking": "picked", "success": "success", "re
            "place_wrong_correct_object": "place_wrong"}
 
 
-def episode_seed(seed: int, repeat: int, variation_index: int, episode: int) -> int:
-    """A seed per rollout, apart from the collection seeds (`skills.collect.episode_seed`)."""
-    return 7_000_003 * (seed + 1) + 100_003 * repeat + 1_009 * variation_index + episode
+def episode_seed(seed: int, repeat: int, variation: str, episode: int) -> int:
+    """A seed per rollout, apart from the collection seeds (`skills.collect.episode_seed`); it
+    depends on the variation's key, not its position, so any split of the variations over
+    processes rolls out the same scenes."""
+    return 7_000_003 * (seed + 1) + 100_003 * repeat + 1_009 * (zlib.crc32(variation.encode()) % 9_973) + episode
 
 
-def evaluate_skill(policy, env, variations: list[str], episodes: int, repeats: int, seed: int, progress=None) -> dict:
+def evaluate_skill(policy, env, variations: list[str], episodes: int, repeats: int, seed: int, progress=None,
+                   after_episode=None) -> dict:
     """Rates (fractions) of every metric with `_std`, episodes, simulator aborts and, for a policy
-    that counts its compute (`compute_seconds`, `compute_steps`), `ms_per_step`."""
+    that counts its compute (`compute_seconds`, `compute_steps`), `policy_steps` and `ms_per_step`.
+    `per_repeat` holds each metric's rate per repeat (to merge runs over parts of the variations).
+    `after_episode(variation, repeat, episode, outcome)` is called after each rollout."""
     from skills.episodes import run_episode_retrying
 
     per_repeat = {name: [] for name in METRICS}
     sim_errors, start = 0, time.perf_counter()
     for r in range(repeats):
         outcomes = []
-        for v, variation in enumerate(variations):
+        for variation in variations:
             for e in range(episodes):
-                episode, _, errors = run_episode_retrying(env, variation, episode_seed(seed, r, v, e), render=False,
-                                                          policy=policy)
+                episode, _, errors = run_episode_retrying(env, variation, episode_seed(seed, r, variation, e),
+                                                          render=False, policy=policy)
                 outcomes.append(episode.outcome)
                 sim_errors += errors
+                if after_episode:
+                    after_episode(variation, r, e, episode.outcome)
                 if progress:
                     progress(1)
         for name, field in METRICS.items():
             per_repeat[name].append(float(np.mean([getattr(o, field) for o in outcomes])))
-    result = {}
+    steps = getattr(policy, "compute_steps", 0)
+    result = summarise(per_repeat)
+    result.update(episodes=episodes * len(variations) * repeats, repeats=repeats, variations=variations,
+                  sim_errors=sim_errors, seconds=time.perf_counter() - start, policy_steps=steps or None,
+                  ms_per_step=1000 * policy.compute_seconds / steps if steps else None)
+    return result
+
+
+def summarise(per_repeat: dict[str, list[float]]) -> dict:
+    """Each metric's mean and `_std` over the repeats, and the per-repeat rates (`per_repeat`)."""
+    result: dict = {"per_repeat": per_repeat}
     for name, rates in per_repeat.items():
         result[name], result[f"{name}_std"] = float(np.mean(rates)), float(np.std(rates))
-    steps = getattr(policy, "compute_steps", 0)
-    result.update(episodes=episodes * len(variations) * repeats, repeats=repeats, variations=variations,
-                  sim_errors=sim_errors, seconds=time.perf_counter() - start,
-                  ms_per_step=1000 * policy.compute_seconds / steps if steps else None)
     return result
 
 

@@ -79,7 +79,7 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     batch = tiny_batch()
     opt = torch.optim.Adam(net.parameters(), lr=3e-3)
     losses = []
-    for _ in range(20):
+    for _ in range(40):
         loss = net.loss(batch)
         opt.zero_grad()
         loss.backward()
@@ -168,12 +168,12 @@ def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_pa
     import skills.policy.occp.train as policy_train
     from safetensors.torch import load_file
     from skills.policy.occp.checkpoint import load_policy
-    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
 
     steps = synthetic_steps()
     model_cfg = PolicyConfig(variant="mosaic-cod", **TINY_POLICY)
-    cfg = policy_train.PolicyTrainConfig(epochs=2, demos_per_batch=2, steps_per_demo=2, warmup_steps=2,
-                                         val_fraction=0.25, seed=1)
+    cfg = PolicyTrainConfig(epochs=2, demos_per_batch=2, steps_per_demo=2, warmup_steps=2, val_fraction=0.25,
+                            seed=1)
     real_save = policy_train.save_training_state
 
     def save_then_die(*args):
@@ -198,7 +198,7 @@ def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_pa
     with torch.no_grad():
         args = (batch["images"], tokens, batch["boxes"], batch["proprio"], batch["placing"])
         assert torch.equal(net(*args), again(*args))
-    assert config["format"] == "occp/1" and config["model"]["variant"] == "mosaic-cod"
+    assert config["format"] == "occp/2" and config["model"]["variant"] == "mosaic-cod"
     with pytest.raises(Exception, match="trained on 'blocks', not 'pick-place'"):
         load_policy(tmp_path / "straight", "pick-place")
 
@@ -246,12 +246,21 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     assert json.loads((tmp_path / "p" / "config.json").read_text())["training"]["epochs_trained"] == 1
     # the checkpoint as a skill policy: eval-skill's JSON
     assert main(["eval-skill", "--policy", str(tmp_path / "p"), "--env", "blocks", "--variations", "1",
-                 "--episodes", "1", "--repeats", "1", "--json"]) == 0
+                 "--episodes", "1", "--repeats", "1", "--json", "--video", str(tmp_path / "videos")]) == 0
     result = json.loads(capsys.readouterr().out)
     for key in ("reaching", "picking", "success", "reaching_wrong", "picking_wrong", "success_wrong_object",
                 "place_wrong_correct_object"):
         assert 0 <= result[key] <= 1 and f"{key}_std" in result
     assert result["ms_per_step"] > 0 and result["episodes"] == 1
+    # the rollout's video: one frame per policy step, at 256 px, named by its outcome
+    import imageio.v2 as imageio
+
+    (video,) = (tmp_path / "videos").iterdir()
+    assert video.name == f"v01-r0-e00-{'success' if result['success'] else 'fail'}.mp4"
+    frames = imageio.mimread(video)
+    assert frames[0].shape == (256, 256, 3) and len(frames) == result["policy_steps"] > 1
+    assert main(["eval-skill", "--policy", "scripted", "--env", "blocks", "--video", str(tmp_path / "v2")]) == 2
+    assert "renders no frames" in capsys.readouterr().err
 
 
 class _Swapped:

@@ -34,12 +34,12 @@ DOMAINS = ("airport", "barman-opt14-strips", "blocks", "childsnack-opt14-strips"
 
 def problem_pairs(folder: Path, count: int) -> list[tuple[Path, Path]]:
     """The first `count` (domain file, problem file) pairs of a domain folder, sorted by name (a
-    problem's own `pNN-domain.pddl` / `domain_pNN.pddl` where the folder has no `domain.pddl`)."""
+    problem's own `pNN-domain.pddl` / `domain_pNN.pddl` / `domain-pNN.pddl` where the folder has no `domain.pddl`)."""
     problems = sorted(p for p in folder.glob("*.pddl") if "domain" not in p.name)[:count]
     pairs = []
     for p in problems:
         for name in ("domain.pddl", f"{p.stem.split('-')[0]}-domain.pddl", f"domain_{p.stem}.pddl",
-                     f"{p.stem}-domain.pddl"):
+                     f"domain-{p.stem}.pddl", f"{p.stem}-domain.pddl"):
             if (folder / name).exists():
                 pairs.append((folder / name, p))
                 break

@@ -9,7 +9,9 @@ target and place boxes, or the ground truth for -gt-bb) give the mixture; the ac
 its mode, repeated until the next policy step; the enable signal picks the module. The skill is
 done once the placing module has opened the gripper again for `RELEASE_STEPS` policy steps.
 The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
-where training ran) unless one is given.
+where training ran) unless one is given. With `frames` set to a list, every policy step appends
+the image it saw (scaled to `VIDEO_SIZE`) with the boxes it was fed and the active module drawn;
+`reset` empties it.
 """
 from __future__ import annotations
 
@@ -27,6 +29,7 @@ from skills.policy.occp.enable import EnableSignal
 DEFAULT_MODEL = Path("checkpoints/occp-blocks")
 RELEASE_STEPS = 3
 REACHING_PHASE, PLACING_PHASE = 0, 4  # indices into skills.scripted.PHASES: approach, move
+VIDEO_SIZE = 256
 
 
 class LearnedPolicy:
@@ -43,6 +46,7 @@ class LearnedPolicy:
             self.detector, _ = load_detector(detector or self.config.get("cod"), self.config["env"])
         self.demonstration = demonstration
         self.compute_seconds, self.compute_steps = 0.0, 0  # detector + policy time per policy step
+        self.frames: list | None = None
 
     def reset(self, env, command) -> None:
         if self.demonstration is None:
@@ -58,6 +62,8 @@ class LearnedPolicy:
         self.steps, self.released, self.action = 0, 0, None
         self.done = False
         self.last_boxes = np.full((2, 4), np.nan, np.float32)
+        if self.frames is not None:
+            self.frames = []  # one skill's frames (a rollout retried after a simulator abort starts again)
 
     @property
     def cameras(self) -> tuple[str, ...]:
@@ -86,7 +92,23 @@ class LearnedPolicy:
         self.done = self.released >= RELEASE_STEPS
         self.compute_seconds += time.perf_counter() - start
         self.compute_steps += 1
+        if self.frames is not None:
+            self.frames.append(self._annotated(image, was_placing))
         return action
+
+    def _annotated(self, image: np.ndarray, placing: bool) -> np.ndarray:
+        """The frame at VIDEO_SIZE with the fed boxes (target red, place green) and the module acting."""
+        import cv2
+
+        from skills.replay import LABEL_COLOURS, draw_box, resize
+
+        big = resize(image, VIDEO_SIZE)
+        for box, label in zip(self.last_boxes * VIDEO_SIZE, ("target", "target-place")):
+            draw_box(big, box, LABEL_COLOURS[label], label, 2)
+        module = {"mosaic-cod": "placing" if placing else "reaching"}.get(self.c.base, "control")
+        cv2.putText(big, f"{self.c.variant}: {module}", (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
+                    (255, 255, 255), 1, cv2.LINE_AA)
+        return big
 
     def _boxes(self, image: np.ndarray) -> np.ndarray:
         if self.c.gt_boxes:  # the ideal system: the simulator's boxes of the command's objects

@@ -4,8 +4,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import (add_subcommand, add_verbose, apply_verbose, plugin_context, positive,
-                            variations_and_cubes)
+from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, output_folder, plugin_context,
+                            positive, variations_and_cubes)
 from tamp.exitcodes import SUCCESS
 
 
@@ -25,6 +25,9 @@ def add_parser(sub) -> None:
     p.add_argument("--episodes", type=positive(int), default=10, help="rollouts per variation and repeat")
     p.add_argument("--repeats", type=positive(int), default=3, help="repeats (the std is over these)")
     p.add_argument("--seed", type=int, default=0, help="seed of scenes and demonstrations")
+    p.add_argument("--video", type=output_folder, default=None, metavar="DIR",
+                   help="(learned policies) one .mp4 per rollout in DIR: the frames the policy saw, with the boxes it "
+                        "was fed and the active module drawn")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     add_verbose(p)
     p.set_defaults(run=run)
@@ -39,6 +42,8 @@ def run(args) -> int:
 
     variations, cubes = variations_and_cubes(args.env, args.variations, args.cubes)
     if args.policy == "scripted":
+        if args.video:
+            raise UsageError("--video: the scripted policy renders no frames; give a learned --policy")
         policy = make_policy("scripted")
     else:
         from skills.policy.occp.checkpoint import load_policy
@@ -50,7 +55,8 @@ def run(args) -> int:
     try:
         total = len(variations) * args.episodes * args.repeats
         with tqdm(total=total, desc="eval-skill", unit="episode", disable=args.json) as bar:
-            result = evaluate_skill(policy, env, variations, args.episodes, args.repeats, args.seed, bar.update)
+            result = evaluate_skill(policy, env, variations, args.episodes, args.repeats, args.seed, bar.update,
+                                    _video_writer(policy, args.video, variations) if args.video else None)
     finally:
         env.close()
     if args.json:
@@ -61,3 +67,19 @@ def run(args) -> int:
     print(f"{result['episodes']} episodes of {len(variations)} variation(s)"
           + (f"; {ms:.1f} ms per policy step (detector + policy)" if ms is not None else ""))
     return SUCCESS
+
+
+def _video_writer(policy, folder: Path, variations: list[str]):
+    """An `after_episode` hook writing FOLDER/vVV-rR-eEE-OUTCOME.mp4 from the policy's frames (one per
+    policy step, played at the policy's rate; the policy empties them at each skill's start)."""
+    from skills.replay import write_video
+
+    fps = max(1, 20 // policy.c.action_repeat)
+    policy.frames = []
+
+    def after_episode(variation, repeat, episode, outcome):
+        name = f"v{variations.index(variation) + 1:02d}-r{repeat}-e{episode:02d}-{'success' if outcome.success else 'fail'}.mp4"
+        if policy.frames:
+            write_video(policy.frames, folder / name, fps)
+
+    return after_episode

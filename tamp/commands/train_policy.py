@@ -8,10 +8,10 @@ from tamp.exitcodes import SUCCESS
 
 
 def add_parser(sub) -> None:
-    from skills.policy.occp.config import VARIANTS, PolicyConfig
+    from skills.policy.occp.config import VARIANTS, PolicyConfig, PolicyTrainConfig
     from skills.sim import ENVS
 
-    d = PolicyConfig()
+    d, t = PolicyConfig(), PolicyTrainConfig()
     p = add_subcommand(sub, "train-policy", "behaviour-clone a pick-and-place policy",
                        "Pair agent (UR5e) and demonstrator (Panda) episodes by command variation, render the frames "
                        "at the policy's rate from the stored states (cached in --cache), add the boxes the variant "
@@ -28,7 +28,9 @@ def add_parser(sub) -> None:
     p.add_argument("--action-repeat", type=positive(int), default=d.action_repeat,
                    help="control steps per policy step (20 Hz control / repeat = the policy's rate)")
     p.add_argument("--epochs", type=positive(int), default=10, help="passes over the training samples")
-    p.add_argument("--lr", type=positive(float), default=5e-4, help="AdamW peak learning rate")
+    p.add_argument("--lr", type=positive(float), default=t.lr, help="AdamW peak learning rate")
+    p.add_argument("--batch-demos", type=positive(int), default=t.demos_per_batch,
+                   help=f"demonstrations per batch, {t.steps_per_demo} samples each")
     p.add_argument("--holdout-variations", default="", metavar="KEYS",
                    help="comma-separated variation keys validated on and never trained on (default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
@@ -44,7 +46,8 @@ def run(args) -> int:
     from perception.cod.data import check_datasets
     from skills.policy.occp import data
     from skills.policy.occp.config import PolicyConfig
-    from skills.policy.occp.train import PolicyTrainConfig, train
+    from skills.policy.occp.config import PolicyTrainConfig
+    from skills.policy.occp.train import train
     from tamp import __version__
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat)
@@ -78,7 +81,8 @@ def run(args) -> int:
             boxes = detector_boxes(steps, detector, progress=bar.update)
     print(f"{len(steps)} samples of {len(set(steps.episode))} episodes, {len(steps.demos)} demonstrations, "
           f"{len(set(steps.variation))} variations")
-    cfg = PolicyTrainConfig(epochs=args.epochs, lr=args.lr, holdout_variations=holdout, seed=args.seed)
+    cfg = PolicyTrainConfig(epochs=args.epochs, lr=args.lr, demos_per_batch=args.batch_demos,
+                            holdout_variations=holdout, seed=args.seed)
     metadata = {"env": args.env, "code_version": __version__, "cod": str(args.cod) if detector is not None else None,
                 "data": {"datasets": [str(p) for p in args.data], "samples": len(steps),
                          "agent_episodes": int(len(set(steps.episode))), "demonstrations": int(len(steps.demos)),

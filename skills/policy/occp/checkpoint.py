@@ -1,4 +1,4 @@
-"""MOSAIC / OCCP checkpoints (format "occp/1"): see `planner.checkpoints` for the folder layout and
+"""MOSAIC / OCCP checkpoints (format "occp/2": the flattened spatial read-out): see `planner.checkpoints` for the folder layout and
 the checks that raise CheckpointError with one line naming the file and the problem."""
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ from pathlib import Path
 from planner.checkpoints import load_weights, read_checkpoint_config, write_checkpoint
 from planner.errors import CheckpointError
 
-FORMAT = "occp/1"
+FORMAT = "occp/2"
 
 
 def save_policy(model, out_dir: str | Path, metadata: dict) -> None:

@@ -7,7 +7,7 @@ system); `-p`, proprioception into the control modules. E.g. `mosaic-cod-gt-bb-p
 """
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 BASES = ("mosaic", "mosaic-ctod", "mosaic-cod")
 ACTION_DIM = 7  # OSC_POSE deltas (3 position, 3 rotation), normalised to [-1, 1], and the gripper
@@ -71,3 +71,22 @@ class PolicyConfig:
 
     def to_dict(self) -> dict:
         return asdict(self)
+
+
+@dataclass
+class PolicyTrainConfig:
+    """Behaviour-cloning settings (`skills.policy.occp.train`). A batch is `demos_per_batch`
+    demonstrations with `steps_per_demo` samples each. The learning rate and batch were chosen on
+    the pick-place data: with 5e-4 and 32 samples a batch, the mixture's NLL fell so slowly that
+    after 3 epochs the policy's action barely depended on its inputs (benchmarks/skills/README.md)."""
+
+    epochs: int = 10
+    demos_per_batch: int = 8
+    steps_per_demo: int = 8
+    lr: float = 2e-3
+    weight_decay: float = 1e-4
+    warmup_steps: int = 100
+    grad_clip: float = 1.0
+    val_fraction: float = 0.1
+    holdout_variations: list[str] = field(default_factory=list)
+    seed: int = 0

@@ -2,8 +2,9 @@
 
 One residual encoder turns agent frames (stride 16: 8 x 8 tokens at 128 px) and demonstration
 frames (4 x 4 tokens each at 64 px) into tokens; learned position (and frame) embeddings; `layers`
-pre-norm self-attention layers relate all of them; the mean of the agent tokens is the control
-embedding z. A control module is an MLP from [z, box, proprioception] (as the variant has them)
+pre-norm self-attention layers relate all of them; the control embedding z is a linear map of the
+agent tokens, each first projected to `SPATIAL_DIM` channels, flattened in image order (a mean over
+tokens would discard where things are, which is what reaching needs). A control module is an MLP from [z, box, proprioception] (as the variant has them)
 to the parameters of a discretised logistic mixture per action dimension (`skills.policy.mixture`).
 The demonstration's tokens are computed once per skill (`demo_tokens`) and reused every step.
 """
@@ -17,6 +18,7 @@ from skills.policy import mixture
 from skills.policy.occp.config import ACTION_DIM, PROPRIO_DIM, PolicyConfig
 
 STRIDE = 16
+SPATIAL_DIM = 8  # channels per agent token in the flattened read-out
 
 
 class FrameEncoder(nn.Module):
@@ -48,6 +50,8 @@ class ControlBackbone(nn.Module):
         self.demo_pos = nn.Parameter(0.02 * torch.randn(c.demo_frames, (c.demo_size // STRIDE) ** 2, e))
         layer = nn.TransformerEncoderLayer(e, c.heads, 2 * e, dropout=0.0, batch_first=True, norm_first=True)
         self.attention = nn.TransformerEncoder(layer, c.layers, enable_nested_tensor=False)
+        self.token_proj = nn.Linear(e, SPATIAL_DIM)
+        self.readout = nn.Linear(self.agent_tokens * SPATIAL_DIM, e)
         self.out_norm = nn.LayerNorm(e)
 
     def demo_tokens(self, clips: torch.Tensor) -> torch.Tensor:
@@ -58,20 +62,27 @@ class ControlBackbone(nn.Module):
 
     def forward(self, images: torch.Tensor, demo_tokens: torch.Tensor) -> torch.Tensor:
         tokens = torch.cat([self.encoder(images) + self.agent_pos, demo_tokens], dim=1)
-        return self.out_norm(self.attention(tokens)[:, :self.agent_tokens].mean(1))
+        agent = self.token_proj(self.attention(tokens)[:, :self.agent_tokens])
+        return self.out_norm(self.readout(agent.flatten(1)))
 
 
 class ControlModule(nn.Module):
-    """[z, box?, proprioception?] -> (B, ACTION_DIM, 3K) mixture parameters."""
+    """[z, box?, proprioception?] -> (B, ACTION_DIM, 3K) mixture parameters. The control embedding
+    enters scaled by a learned gate that starts at 0 (as in ReZero): early in training z varies
+    little with the scene, and fed at full scale it slowed the fit of the box and proprioception
+    inputs (benchmarks/skills/README.md); the gate opens as far as z helps. (`mosaic`, with z as
+    its only input, has no gate.)"""
 
     def __init__(self, c: PolicyConfig, box: bool):
         super().__init__()
         inputs = c.embedding + (4 if box else 0) + (PROPRIO_DIM if c.proprio else 0)
+        self.z_gate = nn.Parameter(torch.zeros(1)) if inputs > c.embedding else None  # mosaic: z is all it has
         self.net = nn.Sequential(nn.Linear(inputs, c.hidden), nn.ReLU(inplace=True),
                                  nn.Linear(c.hidden, c.hidden), nn.ReLU(inplace=True),
                                  nn.Linear(c.hidden, ACTION_DIM * 3 * c.mixtures))
 
-    def forward(self, x):
+    def forward(self, z, *extra):
+        x = torch.cat([z if self.z_gate is None else self.z_gate * z, *extra], 1)
         return self.net(x).view(len(x), ACTION_DIM, -1)
 
 
@@ -92,11 +103,11 @@ class PolicyNet(nn.Module):
         z = self.backbone(images, demo_tokens)
         extra = [proprio] if c.proprio else []
         if c.base == "mosaic":
-            return self.control["control"](torch.cat([z, *extra], 1))
+            return self.control["control"](z, *extra)
         if c.base == "mosaic-ctod":
-            return self.control["control"](torch.cat([z, boxes[:, 0], *extra], 1))
-        reach = self.control["reach"](torch.cat([z, boxes[:, 0], *extra], 1))
-        place = self.control["place"](torch.cat([z, boxes[:, 1], *extra], 1))
+            return self.control["control"](z, boxes[:, 0], *extra)
+        reach = self.control["reach"](z, boxes[:, 0], *extra)
+        place = self.control["place"](z, boxes[:, 1], *extra)
         return torch.where(placing.view(-1, 1, 1), place, reach)
 
     def loss(self, batch: dict) -> torch.Tensor:

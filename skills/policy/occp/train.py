@@ -1,5 +1,5 @@
 """Behaviour cloning of the MOSAIC / OCCP policies: the mixture's negative log-likelihood (eq. 3.6),
-AdamW, cosine decay, the validation split by whole agent episodes (or, with `holdout_variations`,
+AdamW, gradient-norm clipping, warm-up and cosine decay, the validation split by whole agent episodes (or, with `holdout_variations`,
 whole variations: the thesis' Table 3.12). A batch holds `demos_per_batch` demonstrations and,
 for each, `steps_per_demo` samples of its variation from other episodes; each demonstration's
 tokens are computed once for its samples. Deterministic for a seed and resumable after a kill:
@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
@@ -18,22 +18,9 @@ import torch
 from planner.train_state import load_training_state, save_training_state, warmup_cosine
 from skills.demo_groups import make_groups, split_episodes
 from skills.policy.occp.checkpoint import save_policy
-from skills.policy.occp.config import PolicyConfig
+from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
 from skills.policy.occp.data import PolicySteps
 from skills.policy.occp.model import PolicyNet
-
-
-@dataclass
-class PolicyTrainConfig:
-    epochs: int = 10
-    demos_per_batch: int = 4
-    steps_per_demo: int = 8
-    lr: float = 5e-4
-    weight_decay: float = 1e-4
-    warmup_steps: int = 100
-    val_fraction: float = 0.1
-    holdout_variations: list[str] = field(default_factory=list)
-    seed: int = 0
 
 
 def batch_of(steps: PolicySteps, groups, boxes: np.ndarray) -> dict:
@@ -92,6 +79,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
             loss = model.loss(batch_of(steps, chunk, boxes))
             opt.zero_grad()
             loss.backward()
+            torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
             opt.step()
             sched.step()
             n = sum(len(g) for _, g in chunk)

@@ -1,0 +1,172 @@
+"""Skills benchmark: single-step skill evaluation of trained policies in the thesis' Tables 3.6 / 3.9
+layout, with the thesis' figures beside them; writes RESULTS/NAME-ENV.json per run and rebuilds
+RESULTS/table.md from every JSON there.
+
+    python benchmarks/skills/run.py --policy checkpoints/occp-pick-place --env pick-place \
+        --episodes 10 --repeats 3 --workers 2
+
+The rollouts are `tamp eval-skill`'s (`skills.skill_eval.evaluate_skill`: fresh scenes unseen in
+training, each conditioned on a fresh Panda demonstration); the variations are split over
+`--workers` processes, which roll out the same scenes as one process would (seeds follow the
+variation's key), and the per-repeat rates are merged weighted by each part's episodes.
+`--table-only` rebuilds the table from the JSONs already there.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import os
+import platform
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+RESULTS = Path(__file__).parent / "results"
+COLUMNS = ("reaching", "picking", "success", "reaching_wrong", "picking_wrong", "success_wrong_object",
+           "place_wrong_correct_object")
+HEADS = ("Reaching", "Picking", "Success", "Reaching Wrong", "Picking Wrong", "Success Wrong Obj.",
+         "Place Wrong Correct Obj.")
+THESIS = {  # single-task, Tables 3.6 and 3.9 (percentages; None: not reported there)
+    "pick-place": {"MOSAIC": (62.90, 62.08, 58.75, 36.67, 36.67, 37.71, None),
+                   "MOSAIC-GT-BB": (100.0, 97.71, 76.46, 0.0, 0.0, 0.0, None),
+                   "MOSAIC-CTOD": (98.12, 91.88, 77.11, 1.04, 1.04, 1.04, 11.25),
+                   "MOSAIC-COD": (100.0, 93.75, 93.33, None, None, None, 0.0)},
+    "blocks": {"MOSAIC": (60.56, 60.56, 53.33, 39.44, 39.44, 36.11, None),
+               "MOSAIC-GT-BB": (100.0, 99.44, 90.00, 0.0, 0.0, 0.0, None),
+               "MOSAIC-CTOD": (100.0, 100.0, 91.67, 0.0, 0.0, 0.0, None),
+               "MOSAIC-COD": (100.0, 100.0, 95.00, None, None, None, None)},
+}
+THESIS_TASK = {"pick-place": "Pick-Place", "blocks": "Stack-Block"}
+
+
+def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list[str], episodes: int,
+                  repeats: int, seed: int) -> dict:
+    """`evaluate_skill` on some of the variations, in this process (one thread)."""
+    import torch
+
+    from skills.policy import make_policy
+    from skills.sim import make_env
+    from skills.skill_eval import evaluate_skill
+    from tamp.arguments import plugin_context
+
+    torch.set_num_threads(1)
+    made = make_policy("scripted") if policy == "scripted" else \
+        make_policy("occp", plugin_context(argparse.Namespace(seed=seed), Path(policy)))
+    env = make_env(env_name, robot="ur5e", **({"cubes": cubes} if env_name == "blocks" else {}))
+    try:
+        return evaluate_skill(made, env, variations, episodes, repeats, seed)
+    finally:
+        env.close()
+
+
+def merge(parts: list[dict]) -> dict:
+    """One result from runs over disjoint variation sets with the same repeats and episodes each."""
+    from skills.skill_eval import summarise
+
+    weights = np.array([p["episodes"] for p in parts], float)
+    per_repeat = {k: list(np.average([p["per_repeat"][k] for p in parts], axis=0, weights=weights))
+                  for k in COLUMNS}
+    steps = sum(p["policy_steps"] or 0 for p in parts)
+    result = summarise(per_repeat)
+    result.update(episodes=int(weights.sum()), repeats=parts[0]["repeats"],
+                  variations=[v for p in parts for v in p["variations"]],
+                  sim_errors=sum(p["sim_errors"] for p in parts), seconds=max(p["seconds"] for p in parts),
+                  policy_steps=steps or None,
+                  ms_per_step=sum((p["ms_per_step"] or 0) * (p["policy_steps"] or 0) for p in parts) / steps
+                  if steps else None)
+    return result
+
+
+def run(args) -> Path:
+    import torch
+
+    from tamp.arguments import variations_and_cubes
+
+    variations, cubes = variations_and_cubes(args.env, args.variations, args.cubes)
+    config = {}
+    if args.policy != "scripted":
+        from skills.policy.occp.checkpoint import load_policy
+        _, config = load_policy(args.policy, args.env)
+    chunks = [c for c in np.array_split(np.array(variations, dtype=object), args.workers) if len(c)]
+    with ProcessPoolExecutor(len(chunks), mp_context=multiprocessing.get_context("spawn")) as pool:
+        parts = list(pool.map(evaluate_part, [args.policy] * len(chunks), [args.env] * len(chunks),
+                              [list(c) for c in chunks], [cubes] * len(chunks), [args.episodes] * len(chunks),
+                              [args.repeats] * len(chunks), [args.seed] * len(chunks)))
+    result = merge(parts)
+    name = "scripted" if args.policy == "scripted" else Path(args.policy).name
+    result.update(policy=str(args.policy), variant=config.get("model", {}).get("variant", "scripted expert"),
+                  env=args.env, cubes=cubes if args.env == "blocks" else None, seed=args.seed,
+                  command=f"python benchmarks/skills/run.py {' '.join(sys.argv[1:])}",
+                  machine=f"{platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__}, CPU only, "
+                          f"{len(chunks)} worker process(es) of 1 thread",
+                  training=config.get("training"))
+    args.out.mkdir(parents=True, exist_ok=True)
+    path = args.out / f"{name}-{args.env}.json"
+    path.write_text(json.dumps(result, indent=1) + "\n")
+    return path
+
+
+def cell(value, std=None) -> str:
+    if value is None:
+        return "-"
+    return f"{value:.1f}" + ("" if std is None else f" ± {std:.1f}")
+
+
+def table(results_dir: Path) -> list[str]:
+    """The markdown of every result in `results_dir`, per env, the thesis' rows beside."""
+    runs = [json.loads(p.read_text()) for p in sorted(results_dir.glob("*.json"))]
+    lines = ["# Skills benchmark: single-step skill evaluation", "",
+             "Rates in percent, mean ± std over the repeats (the thesis' protocol: 10 episodes x 3 repeats per "
+             "variation). Every rollout is a fresh scene (seeds unseen in training) and a fresh Panda "
+             "demonstration. Our rows come from `benchmarks/skills/run.py`; each row's command is listed below "
+             "its table.", ""]
+    for env in THESIS:
+        mine = [r for r in runs if r["env"] == env]
+        if not mine:
+            continue
+        lines += [f"## {THESIS_TASK[env]} ({env})", "",
+                  "| policy | variant | variations x episodes x repeats | " + " | ".join(HEADS) + " |",
+                  "|---|---|---|" + "---|" * len(HEADS)]
+        for r in mine:
+            shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
+            lines.append(f"| `{r['policy']}` | {r['variant']} | {shape} | "
+                         + " | ".join(cell(100 * r[k], 100 * r[k + '_std']) for k in COLUMNS) + " |")
+        for method, row in THESIS[env].items():
+            lines.append(f"| thesis | {method} | all x 10 x 3 | " + " | ".join(cell(v) for v in row) + " |")
+        lines += ["", "Commands, speed and machine:", ""]
+        for r in mine:
+            ms = r.get("ms_per_step")
+            lines.append(f"- `{r['command']}`: {r['seconds'] / 60:.1f} min on {r['machine']}"
+                         + (f"; detector + policy {ms:.1f} ms per policy step" if ms else "")
+                         + (f"; {r['sim_errors']} simulator abort(s) redrawn" if r["sim_errors"] else ""))
+        lines.append("")
+    return lines
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--policy", help="checkpoint folder or 'scripted'")
+    ap.add_argument("--env", choices=list(THESIS))
+    ap.add_argument("--variations", default="all")
+    ap.add_argument("--cubes", default="red,green,blue,yellow")
+    ap.add_argument("--episodes", type=int, default=10)
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--out", type=Path, default=RESULTS)
+    ap.add_argument("--table-only", action="store_true")
+    args = ap.parse_args()
+    if not args.table_only:
+        if not (args.policy and args.env):
+            ap.error("--policy and --env are needed unless --table-only")
+        print(f"wrote {run(args)}")
+    text = "\n".join(table(args.out)) + "\n"
+    (args.out / "table.md").write_text(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
