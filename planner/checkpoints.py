@@ -87,6 +87,9 @@ def read_checkpoint_config(path: str | Path, fmt: str, what: str) -> dict:
         raise CheckpointError(f"corrupt config.json: {e}", str(cfg_file))
     if not isinstance(config, dict) or config.get("format") != fmt:
         found = config.get("format") if isinstance(config, dict) else None
+        if isinstance(found, str) and found.split("/")[0] == fmt.split("/")[0]:
+            raise CheckpointError(f"a {what} checkpoint of another format version ({found!r}; this code reads "
+                                  f"{fmt!r}): train it again", str(cfg_file))
         raise CheckpointError(f"not a {what} checkpoint (format {found!r}, expected {fmt!r})", str(cfg_file))
     return config
 

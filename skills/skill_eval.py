@@ -16,11 +16,14 @@ METRICS = {"reaching": "reached", "picking": "picked", "success": "success", "re
            "place_wrong_correct_object": "place_wrong"}
 
 
+EVAL_SEEDS = 2**31  # collection seeds are seed * 1000003 + i, demonstrations' about 9e8: far below
+
+
 def episode_seed(seed: int, repeat: int, variation: str, episode: int) -> int:
-    """A seed per rollout, apart from the collection seeds (`skills.collect.episode_seed`); it
-    depends on the variation's key, not its position, so any split of the variations over
-    processes rolls out the same scenes."""
-    return 7_000_003 * (seed + 1) + 100_003 * repeat + 1_009 * (zlib.crc32(variation.encode()) % 9_973) + episode
+    """A seed per rollout, apart from the collection and demonstration seeds; a hash of the
+    variation's key, not its position, so any split of the variations over processes rolls out
+    the same scenes."""
+    return EVAL_SEEDS + zlib.crc32(f"{seed}/{repeat}/{variation}/{episode}".encode()) % 2**30
 
 
 def evaluate_skill(policy, env, variations: list[str], episodes: int, repeats: int, seed: int, progress=None,

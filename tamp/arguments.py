@@ -2,8 +2,9 @@
 from __future__ import annotations
 
 import argparse
-import itertools
+import collections
 import math
+import zlib
 from pathlib import Path
 
 
@@ -157,12 +158,15 @@ def plugin_context(args, model: Path | None = None) -> dict:
     checkpoint, a demonstration maker (the scripted Panda on a fresh random scene at each call),
     seed and camera size."""
     seed, camera_size = getattr(args, "seed", 0), getattr(args, "camera_size", 128)
-    made = itertools.count()
+    made: collections.Counter = collections.Counter()
 
     def demonstration(variation, cubes, frames, size):
-        """A fresh demonstration at every call (its own scene), from seeds apart from collection's."""
+        """A fresh demonstration at every call (its own scene), from seeds apart from collection's:
+        the k-th of a variation has the same seed whatever else this process demonstrated."""
         from skills.demonstrations import demonstrate
-        return demonstrate(variation, cubes, seed=DEMONSTRATION_SEEDS + 1_009 * seed + next(made), frames=frames,
-                           size=size, camera_size=camera_size)
+        made[variation] += 1
+        key = zlib.crc32(variation.encode()) % 65_521
+        return demonstrate(variation, cubes, seed=DEMONSTRATION_SEEDS + 1_009 * seed + 1_000 * key + made[variation],
+                           frames=frames, size=size, camera_size=camera_size)
 
     return {"model": model, "demonstration": demonstration, "seed": seed, "camera_size": camera_size}

@@ -57,6 +57,15 @@ def test_samples_follow_the_weights_and_the_mode_is_the_heaviest_mean():
     assert draws.min() >= -1 and draws.max() <= 1
 
 
+def test_the_mass_above_a_threshold_is_the_weighted_logistic_tail():
+    """A binary command is decided by P(a > 0): sigma((mu - t) / s) per component, weighted."""
+    p = params([[math.log(0.25), math.log(0.75)]], [[-0.5, 0.2]], [[0.0, math.log(0.1)]])
+    expected = 0.25 * (1 / (1 + math.exp(0.5))) + 0.75 * (1 / (1 + math.exp(-2.0)))
+    assert mixture.mass_above(p).item() == pytest.approx(expected)
+    draws = mixture.sample(p.float().expand(40_000, 1, 6), torch.Generator().manual_seed(2))
+    assert (draws > 0).float().mean().item() == pytest.approx(expected, abs=0.01)
+
+
 TINY_POLICY = dict(image_size=32, demo_size=16, demo_frames=2, width=8, embedding=16, layers=1, heads=2, hidden=32)
 
 
@@ -244,6 +253,15 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     assert 15 <= config["data"]["samples"] <= 30  # ~160 steps / 8
     assert config["training"]["train_samples"] == config["data"]["samples"]  # one episode: nothing held out
     assert json.loads((tmp_path / "p" / "config.json").read_text())["training"]["epochs_trained"] == 1
+    # training on from those weights: another variant is refused before any work, the same one starts there
+    common = ["--env", "blocks", "--data", str(tmp_path / "ur5e.hdf5"), str(tmp_path / "panda.hdf5"), "--epochs", "1",
+              "--action-repeat", "8", "--cache", str(tmp_path / "cache"), "--init-from", str(tmp_path / "p")]
+    assert main(["train-policy", "--variant", "mosaic-ctod-gt-bb", *common, "--out", str(tmp_path / "q")]) == 2
+    assert "variant and action repeat ('mosaic-cod-gt-bb', 8)" in capsys.readouterr().err
+    assert not (tmp_path / "q").exists()
+    assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *common, "--out", str(tmp_path / "q")]) == 0
+    capsys.readouterr()
+    assert json.loads((tmp_path / "q" / "config.json").read_text())["init_from"] == str(tmp_path / "p")
     # the checkpoint as a skill policy: eval-skill's JSON
     assert main(["eval-skill", "--policy", str(tmp_path / "p"), "--env", "blocks", "--variations", "1",
                  "--episodes", "1", "--repeats", "1", "--json", "--video", str(tmp_path / "videos")]) == 0
@@ -256,7 +274,7 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     import imageio.v2 as imageio
 
     (video,) = (tmp_path / "videos").iterdir()
-    assert video.name == f"v01-r0-e00-{'success' if result['success'] else 'fail'}.mp4"
+    assert video.name == f"{result['variations'][0].replace('/', '-')}-r0-e00-{'success' if result['success'] else 'fail'}.mp4"
     frames = imageio.mimread(video)
     assert frames[0].shape == (256, 256, 3) and len(frames) == result["policy_steps"] > 1
     assert main(["eval-skill", "--policy", "scripted", "--env", "blocks", "--video", str(tmp_path / "v2")]) == 2
@@ -321,3 +339,81 @@ def test_a_free_slot_command_succeeds_on_any_slot_free_at_the_start():
             assert (outcome.picked, outcome.success, outcome.place_wrong) == (True, success, not success)
     finally:
         env.close()
+
+
+def test_a_split_of_the_variations_rolls_out_the_same_scenes_and_demonstrations(monkeypatch):
+    """Scene seeds hash the variation's key; the k-th demonstration of a variation has one seed
+    whatever else the process demonstrated (the skills benchmark splits variations over workers)."""
+    import argparse
+
+    import skills.demonstrations
+    from skills.skill_eval import episode_seed
+    from tamp.arguments import plugin_context
+
+    seeds = [episode_seed(0, r, v, e) for r in range(3) for v in ("a/b/c", "a/c/b") for e in range(10)]
+    assert len(set(seeds)) == len(seeds) and min(seeds) >= 2**31
+    seen = []
+    monkeypatch.setattr(skills.demonstrations, "demonstrate", lambda v, c, seed, **kw: seen.append((v, seed)))
+    both, alone = (plugin_context(argparse.Namespace(seed=3))["demonstration"] for _ in range(2))
+    for v in ("blocks/red/green", "blocks/green/red", "blocks/red/green"):
+        both(v, None, 4, 64)
+    alone("blocks/red/green", None, 4, 64)
+    alone("blocks/red/green", None, 4, 64)
+    assert [s for v, s in seen[:3] if v == "blocks/red/green"] == [s for _, s in seen[3:]]
+    assert len({s for _, s in seen}) == 3
+
+
+def test_merged_parts_give_the_rates_of_one_run():
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from benchmarks.skills.run import merge
+    from skills.skill_eval import METRICS
+
+    def part(variations, rates, steps, ms):
+        return {"per_repeat": {k: rates for k in METRICS}, "episodes": 10 * variations * 2, "repeats": 2,
+                "variations": [f"v{i}" for i in range(variations)], "sim_errors": 1, "seconds": 5.0,
+                "policy_steps": steps, "ms_per_step": ms}
+
+    merged = merge([part(3, [1.0, 0.0], 100, 10.0), part(1, [0.0, 0.0], 300, 20.0)])
+    assert merged["per_repeat"]["success"] == [0.75, 0.0]
+    assert merged["success"] == 0.375 and merged["success_std"] == 0.375
+    assert merged["episodes"] == 80 and merged["sim_errors"] == 2 and len(merged["variations"]) == 4
+    assert merged["ms_per_step"] == 17.5
+
+
+def test_a_checkpoint_of_an_older_format_version_asks_to_be_trained_again(tmp_path):
+    import json
+
+    from planner.errors import CheckpointError
+    from skills.policy.occp.checkpoint import load_policy
+
+    (tmp_path / "config.json").write_text(json.dumps({"format": "occp/1"}))
+    with pytest.raises(CheckpointError, match=r"another format version \('occp/1'; this code reads 'occp/2'\): "
+                                              "train it again"):
+        load_policy(tmp_path)
+    (tmp_path / "config.json").write_text(json.dumps({"format": "cod/1"}))
+    with pytest.raises(CheckpointError, match="not a policy checkpoint"):
+        load_policy(tmp_path)
+
+
+def test_the_embedding_gate_starts_closed_and_passes_the_image_once_open():
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    b = tiny_batch()
+    for variant, gated in (("mosaic-cod", True), ("mosaic", False)):
+        net = PolicyNet(PolicyConfig(variant=variant, **TINY_POLICY))
+        tokens = net.backbone.demo_tokens(b["demos"]).repeat_interleave(b["per_demo"], dim=0)
+        out = lambda images: net(images, tokens, b["boxes"], b["proprio"], b["placing"])
+        other = torch.rand_like(b["images"])
+        assert torch.equal(out(b["images"]), out(other)) == gated
+        if gated:
+            with torch.no_grad():
+                for module in net.control.values():
+                    module.z_gate.fill_(1.0)
+            assert not torch.equal(out(b["images"]), out(other))
+            out(b["images"]).sum().backward()
+            assert net.backbone.encoder.net[0].weight.grad.abs().sum() > 0

@@ -1,11 +1,12 @@
 """How fast the mixture-of-logistics head learns, without images: an MLP control head (the
 policies' own: 2 x 256 hidden, 3 logistics per action dimension) on the ground-truth boxes,
 proprioception and the placing flag of the policy samples, trained with the behaviour-cloning NLL
-at several learning rates and batch sizes; prints the validation NLL and the R^2 of the mixture's
+at several learning rates and batch sizes (optionally with noise inputs standing in for an
+uninformative control embedding, gated or not); prints the validation NLL and the R^2 of the mixture's
 mode per action dimension. This is the probe that set `PolicyTrainConfig`'s learning rate and batch.
 
     python benchmarks/skills/head_probe.py --data runs/cod-pick-place/ur5e.hdf5 runs/cod-pick-place/panda.hdf5 \
-        --env pick-place --runs 5e-4:32 2e-3:32 2e-3:64 2e-3:128 --steps 2700
+        --env pick-place --runs 5e-4:32 2e-3:32 2e-3:64 2e-3:128 2e-3:64:128 2e-3:64:128:gated --steps 2700
 
 It reads the frames cache `tamp train-policy` writes (rendering them first if missing).
 """
@@ -19,7 +20,24 @@ import torch
 from torch import nn
 
 
-def probe(x: torch.Tensor, y: torch.Tensor, lr: float, batch: int, steps: int, seed: int = 0) -> tuple[float, np.ndarray]:
+class Head(nn.Module):
+    """The control head on [gate * noise, x]: `noise` N(0, 1) inputs per sample stand in for an
+    uninformative control embedding; `gated` scales them by a learned scalar that starts at 0."""
+
+    def __init__(self, inputs: int, outputs: int, noise: int, gated: bool):
+        super().__init__()
+        self.noise = noise
+        self.gate = nn.Parameter(torch.zeros(1)) if gated else None
+        self.net = nn.Sequential(nn.Linear(inputs + noise, 256), nn.ReLU(), nn.Linear(256, 256), nn.ReLU(),
+                                 nn.Linear(256, outputs * 9))
+
+    def forward(self, x):
+        z = torch.randn(len(x), self.noise)
+        return self.net(torch.cat([z if self.gate is None else self.gate * z, x], 1))
+
+
+def probe(x: torch.Tensor, y: torch.Tensor, lr: float, batch: int, steps: int, noise: int = 0, gated: bool = False,
+          seed: int = 0) -> tuple[float, np.ndarray]:
     """(validation NLL, R^2 of the mode per dimension) of a head trained on 90% of the samples."""
     from skills.policy import mixture
 
@@ -27,8 +45,7 @@ def probe(x: torch.Tensor, y: torch.Tensor, lr: float, batch: int, steps: int, s
     cut = int(0.9 * len(x))
     train, val = order[:cut], order[cut:]
     torch.manual_seed(seed)
-    head = nn.Sequential(nn.Linear(x.shape[1], 256), nn.ReLU(), nn.Linear(256, 256), nn.ReLU(),
-                         nn.Linear(256, y.shape[1] * 9))
+    head = Head(x.shape[1], y.shape[1], noise, gated)
     opt = torch.optim.AdamW(head.parameters(), lr=lr, weight_decay=1e-4)
     draw = torch.Generator().manual_seed(seed + 1)
     for _ in range(steps):
@@ -48,7 +65,9 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", type=Path, nargs="+", required=True)
     ap.add_argument("--env", required=True)
-    ap.add_argument("--runs", nargs="+", default=["5e-4:32", "2e-3:32", "2e-3:64", "2e-3:128"], metavar="LR:BATCH")
+    ap.add_argument("--runs", nargs="+", default=["5e-4:32", "2e-3:32", "2e-3:64", "2e-3:128"],
+                    metavar="LR:BATCH[:NOISE[:gated]]", help="NOISE: that many N(0, 1) inputs added; gated: scaled "
+                    "by a learned scalar from 0")
     ap.add_argument("--steps", type=int, default=2700)
     ap.add_argument("--cache", type=Path, default=Path("runs/policy-frames"))
     args = ap.parse_args()
@@ -62,11 +81,13 @@ def main() -> None:
                                steps.placing[:, None]].astype(np.float32))
     y = torch.from_numpy(steps.actions)
     print(f"{len(steps)} samples; {args.steps} steps per run")
-    print("| lr | batch | val NLL | R^2 of the mode: x, y, z, rx, ry, rz, gripper |\n|---|---|---|---|")
+    print("| lr | batch | noise inputs | val NLL | R^2 of the mode: x, y, z, rx, ry, rz, gripper |\n|---|---|---|---|---|")
     for run in args.runs:
-        lr, batch = run.split(":")
-        nll, r2 = probe(x, y, float(lr), int(batch), args.steps)
-        print(f"| {lr} | {batch} | {nll:.2f} | {', '.join(f'{v:.2f}' for v in r2)} |", flush=True)
+        lr, batch, *rest = run.split(":")
+        noise, gated = int(rest[0]) if rest else 0, rest[1:] == ["gated"]
+        nll, r2 = probe(x, y, float(lr), int(batch), args.steps, noise, gated)
+        print(f"| {lr} | {batch} | {noise}{' gated' if gated else ''} | {nll:.2f} | "
+              f"{', '.join(f'{v:.2f}' for v in r2)} |", flush=True)
 
 
 if __name__ == "__main__":

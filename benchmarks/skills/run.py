@@ -7,8 +7,9 @@ RESULTS/table.md from every JSON there.
 
 The rollouts are `tamp eval-skill`'s (`skills.skill_eval.evaluate_skill`: fresh scenes unseen in
 training, each conditioned on a fresh Panda demonstration); the variations are split over
-`--workers` processes, which roll out the same scenes as one process would (seeds follow the
-variation's key), and the per-repeat rates are merged weighted by each part's episodes.
+`--workers` processes, which roll out the same scenes and demonstrations as one process would
+(their seeds follow the variation's key and the rollout's number within it), and the per-repeat
+rates are merged weighted by each part's episodes.
 `--table-only` rebuilds the table from the JSONs already there.
 """
 from __future__ import annotations
@@ -164,6 +165,7 @@ def main() -> None:
             ap.error("--policy and --env are needed unless --table-only")
         print(f"wrote {run(args)}")
     text = "\n".join(table(args.out)) + "\n"
+    args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "table.md").write_text(text)
     print(text)
 

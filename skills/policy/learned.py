@@ -5,8 +5,9 @@ Per skill (`reset`): the demonstration of the command is made by the run's `demo
 maker (the scripted Panda on a fresh scene) and embedded once, for the policy and for the
 detector. Per policy step (every `action_repeat` control steps, the camera is rendered only
 then): the front image, proprioception and the boxes the variant sees (the detector's top
-target and place boxes, or the ground truth for -gt-bb) give the mixture; the action taken is
-its mode, repeated until the next policy step; the enable signal picks the module. The skill is
+target and place boxes, or the ground truth for -gt-bb) give the mixture; the arm's action is
+the mixture's mode, the gripper's is close (+1) where the mixture puts more than half its mass
+above 0, else open (-1), repeated until the next policy step; the enable signal picks the module. The skill is
 done once the placing module has opened the gripper again for `RELEASE_STEPS` policy steps.
 The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
 where training ran) unless one is given. With `frames` set to a list, every policy step appends
@@ -86,6 +87,7 @@ class LearnedPolicy:
         with torch.inference_mode():
             params = self.net(tensor, self.tokens, boxes, proprio, torch.tensor([self.enable.placing]))
         action = mixture.mode(params)[0].numpy().astype(np.float64)
+        action[-1] = 1.0 if mixture.mass_above(params)[0, -1] > 0.5 else -1.0  # the gripper: close or open
         was_placing = self.enable.placing
         self.enable.update(action)
         self.released = self.released + 1 if was_placing and action[-1] < 0 else 0
@@ -97,14 +99,12 @@ class LearnedPolicy:
         return action
 
     def _annotated(self, image: np.ndarray, placing: bool) -> np.ndarray:
-        """The frame at VIDEO_SIZE with the fed boxes (target red, place green) and the module acting."""
+        """A copy of the frame at VIDEO_SIZE with the fed boxes (target red, place green) and the module acting."""
         import cv2
 
-        from skills.replay import LABEL_COLOURS, draw_box, resize
+        from skills.replay import draw_boxes, resize
 
-        big = resize(image, VIDEO_SIZE)
-        for box, label in zip(self.last_boxes * VIDEO_SIZE, ("target", "target-place")):
-            draw_box(big, box, LABEL_COLOURS[label], label, 2)
+        big = draw_boxes(resize(image, VIDEO_SIZE), self.last_boxes * VIDEO_SIZE, ("target", "target-place"))
         module = {"mosaic-cod": "placing" if placing else "reaching"}.get(self.c.base, "control")
         cv2.putText(big, f"{self.c.variant}: {module}", (4, 14), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
                     (255, 255, 255), 1, cv2.LINE_AA)

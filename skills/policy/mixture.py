@@ -59,7 +59,15 @@ def sample(params: torch.Tensor, generator: torch.Generator | None = None) -> to
 
 
 def mode(params: torch.Tensor) -> torch.Tensor:
-    """The mean of each dimension's most probable component, clipped to [-1, 1] (the action a
-    deterministic rollout takes)."""
+    """The mean of each dimension's most probable component, clipped to [-1, 1] (a deterministic
+    rollout's arm action; its gripper command comes from `mass_above`)."""
     logits, means, _ = split(params)
     return means.gather(-1, logits.argmax(-1, keepdim=True)).squeeze(-1).clamp(-1, 1)
+
+
+def mass_above(params: torch.Tensor, threshold: float = 0.0) -> torch.Tensor:
+    """P(action > threshold) per dimension, (..., D): the mixture's mass above it (a binary
+    command such as the gripper's is decided by this, not by the mode)."""
+    logits, means, log_scales = split(params)
+    above = torch.sigmoid((means - threshold) * torch.exp(-log_scales))
+    return (F.softmax(logits, dim=-1) * above).sum(-1)

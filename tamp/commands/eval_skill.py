@@ -56,7 +56,7 @@ def run(args) -> int:
         total = len(variations) * args.episodes * args.repeats
         with tqdm(total=total, desc="eval-skill", unit="episode", disable=args.json) as bar:
             result = evaluate_skill(policy, env, variations, args.episodes, args.repeats, args.seed, bar.update,
-                                    _video_writer(policy, args.video, variations) if args.video else None)
+                                    _video_writer(policy, args.video) if args.video else None)
     finally:
         env.close()
     if args.json:
@@ -69,16 +69,17 @@ def run(args) -> int:
     return SUCCESS
 
 
-def _video_writer(policy, folder: Path, variations: list[str]):
-    """An `after_episode` hook writing FOLDER/vVV-rR-eEE-OUTCOME.mp4 from the policy's frames (one per
-    policy step, played at the policy's rate; the policy empties them at each skill's start)."""
+def _video_writer(policy, folder: Path):
+    """An `after_episode` hook writing FOLDER/ENV-PICK-PLACE-rR-eEE-OUTCOME.mp4 (the variation's key)
+    from the policy's frames (one per policy step, played at the policy's rate; the policy empties
+    them at each skill's start)."""
     from skills.replay import write_video
 
-    fps = max(1, 20 // policy.c.action_repeat)
+    fps = max(1, 20 // policy.c.action_repeat)  # the controller's 20 Hz over the action repeat
     policy.frames = []
 
     def after_episode(variation, repeat, episode, outcome):
-        name = f"v{variations.index(variation) + 1:02d}-r{repeat}-e{episode:02d}-{'success' if outcome.success else 'fail'}.mp4"
+        name = f"{variation.replace('/', '-')}-r{repeat}-e{episode:02d}-{'success' if outcome.success else 'fail'}.mp4"
         if policy.frames:
             write_video(policy.frames, folder / name, fps)
 

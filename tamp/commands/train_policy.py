@@ -35,6 +35,9 @@ def add_parser(sub) -> None:
                    help="comma-separated variation keys validated on and never trained on (default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
     p.add_argument("--cache", type=Path, default=Path("runs/policy-frames"), help="rendered frames, per dataset")
+    p.add_argument("--init-from", type=Path, default=None, metavar="DIR",
+                   help="start from this policy's weights (same --variant and --action-repeat), with a new "
+                        "schedule: to train on for more epochs or on more data")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
     add_verbose(p)
     p.set_defaults(run=run)
@@ -45,12 +48,20 @@ def run(args) -> int:
 
     from perception.cod.data import check_datasets
     from skills.policy.occp import data
-    from skills.policy.occp.config import PolicyConfig
-    from skills.policy.occp.config import PolicyTrainConfig
+    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
     from skills.policy.occp.train import train
     from tamp import __version__
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat)
+    start = None
+    if args.init_from is not None:  # checked before any rendering
+        from skills.policy.occp.checkpoint import load_policy
+        start, _ = load_policy(args.init_from, args.env)
+        theirs = (start.config.variant, start.config.action_repeat)
+        if theirs != (model_cfg.variant, model_cfg.action_repeat):
+            raise UsageError(f"--init-from {args.init_from}: variant and action repeat {theirs}, not "
+                             f"{(model_cfg.variant, model_cfg.action_repeat)}")
+        model_cfg = start.config
     needs_detector = model_cfg.base != "mosaic" and not model_cfg.gt_boxes
     if needs_detector and args.cod is None:
         raise UsageError(f"--variant {args.variant} is fed the detector's boxes: give --cod DIR")
@@ -86,8 +97,9 @@ def run(args) -> int:
     metadata = {"env": args.env, "code_version": __version__, "cod": str(args.cod) if detector is not None else None,
                 "data": {"datasets": [str(p) for p in args.data], "samples": len(steps),
                          "agent_episodes": int(len(set(steps.episode))), "demonstrations": int(len(steps.demos)),
-                         "variations": int(len(set(steps.variation)))}}
-    summary = train(steps, boxes, model_cfg, cfg, args.out, metadata, resume=not args.no_resume)
+                         "variations": int(len(set(steps.variation)))},
+                **({"init_from": str(args.init_from)} if start is not None else {})}
+    summary = train(steps, boxes, model_cfg, cfg, args.out, metadata, resume=not args.no_resume, start=start)
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
     return SUCCESS

@@ -1,5 +1,7 @@
-"""MOSAIC / OCCP checkpoints (format "occp/2": the flattened spatial read-out): see `planner.checkpoints` for the folder layout and
-the checks that raise CheckpointError with one line naming the file and the problem."""
+"""MOSAIC / OCCP checkpoints (format "occp/2": the flattened spatial read-out and the gated
+embedding; "occp/1" folders are refused as another format version): see `planner.checkpoints`
+for the folder layout and the checks that raise CheckpointError with one line naming the file
+and the problem."""
 from __future__ import annotations
 
 from pathlib import Path

@@ -32,8 +32,8 @@ VARIANTS = tuple(b + g + p for b in BASES for g in ("", "-gt-bb") for p in ("", 
 @dataclass
 class PolicyConfig:
     """A MOSAIC backbone: one residual encoder for agent and demonstration frames (stride 16),
-    their tokens related by `layers` self-attention layers into the control embedding (the mean
-    of the agent tokens), and per control module an MLP to a mixture of `mixtures` discretised
+    their tokens related by `layers` self-attention layers, the agent tokens read out flattened
+    into the control embedding; per control module an MLP to a mixture of `mixtures` discretised
     logistics per action dimension. The policy acts every `action_repeat` control steps."""
 
     variant: str = "mosaic-cod"

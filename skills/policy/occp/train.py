@@ -50,13 +50,16 @@ def mean_loss(model: PolicyNet, steps: PolicySteps, groups, boxes, per_batch: in
 
 
 def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: PolicyTrainConfig, out_dir: Path,
-          metadata: dict, resume: bool = True, progress: bool = True) -> dict:
-    """Train on `steps` with input `boxes`, writing the best model to `out_dir`; returns the summary."""
+          metadata: dict, resume: bool = True, progress: bool = True, start: PolicyNet | None = None) -> dict:
+    """Train on `steps` with input `boxes`, writing the best model to `out_dir`; returns the summary.
+    `start` (a policy of `model_cfg`) gives the initial weights; a resumed state overrides them."""
     from tqdm import tqdm
 
     out = Path(out_dir)
     torch.manual_seed(cfg.seed)
     model = PolicyNet(model_cfg)
+    if start is not None:
+        model.load_state_dict(start.state_dict())
     train_idx, val_idx = split_episodes(steps, cfg)
     batches = math.ceil(len(make_groups(steps, train_idx, cfg.steps_per_demo, np.random.default_rng(0)))
                         / cfg.demos_per_batch)
@@ -71,7 +74,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
         model.train()
         torch.manual_seed(cfg.seed * 100_003 + epoch)
         groups = make_groups(steps, train_idx, cfg.steps_per_demo, np.random.default_rng([cfg.seed, epoch]))
-        start, total, seen = time.perf_counter(), 0.0, 0
+        began, total, seen = time.perf_counter(), 0.0, 0
         bar = tqdm(range(0, len(groups), cfg.demos_per_batch), desc=f"train-policy epoch {epoch + 1}/{cfg.epochs}",
                    unit="batch", disable=not progress)
         for i in bar:
@@ -84,8 +87,8 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
             sched.step()
             n = sum(len(g) for _, g in chunk)
             total, seen = total + loss.item() * n, seen + n
-            bar.set_postfix(loss=f"{total / seen:.3f}", sps=f"{seen / (time.perf_counter() - start):.1f}")
-        seconds = time.perf_counter() - start
+            bar.set_postfix(loss=f"{total / seen:.3f}", sps=f"{seen / (time.perf_counter() - began):.1f}")
+        seconds = time.perf_counter() - began
         model.eval()
         val = mean_loss(model, steps, val_groups, boxes, cfg.demos_per_batch) if val_groups else total / max(seen, 1)
         info["train_seconds"] += seconds
