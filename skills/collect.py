@@ -20,9 +20,12 @@ def episode_seed(seed: int, index: int) -> int:
     return seed * 1_000_003 + index
 
 
-def env_args(env: str, robot: str, camera_size: int, depth: bool, eye_in_hand: bool, cubes, render: bool) -> dict:
+def env_args(env: str, robot: str, camera_size: int, depth: bool, eye_in_hand: bool, cubes, render: bool,
+             action_noise: float = 0.0) -> dict:
     args = {"env": env, "robot": robot, "camera_size": camera_size, "depth": depth,
             "eye_in_hand": eye_in_hand, "render": render, "control_freq": 20}
+    if action_noise:
+        args["action_noise"] = float(action_noise)  # see skills.action_noise; absent when 0
     if env == "blocks":
         args["cubes"] = list(cubes)
     return args
@@ -47,7 +50,8 @@ def _collect_one(job: tuple) -> tuple[int, bool, int]:
     out, index, variation, seed = job
     args = _WORKER["args"]
     episode, used, sim_errors = run_episode_retrying(_WORKER["env"], variation, seed,
-                                                     render=args["render"], depth=args["depth"])
+                                                     render=args["render"], depth=args["depth"],
+                                                     action_noise=args.get("action_noise", 0.0))
     dataset.write_part(Path(out), index, episode, used, sim_errors)
     return index, bool(episode.outcome.success), len(episode.steps["actions"])
 

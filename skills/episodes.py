@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from skills.action_noise import ActionNoise
 from skills.checks import EpisodeMonitor, SkillOutcome
 from skills.commands import Command
 from skills.policy.scripted import ScriptedPolicy
@@ -71,22 +72,26 @@ def object_labels(env, command: Command) -> list[str]:
 
 
 def run_episode(env, variation: str, seed: int, render: bool = True, depth: bool = True,
-                max_steps: int = MAX_STEPS, policy=None) -> Episode:
-    """Run `policy` (default: the scripted expert) on a fresh scene of `variation`; record every step."""
+                max_steps: int = MAX_STEPS, policy=None, action_noise: float = 0.0) -> Episode:
+    """Run `policy` (default: the scripted expert) on a fresh scene of `variation`; record every step.
+    With `action_noise` > 0 the executed arm actions are perturbed (`skills.action_noise`, drawn
+    from `seed`) and the recorded actions are the policy's own."""
     command = start_episode(env, variation, seed)
     episode = Episode(command, env.object_names(), object_labels(env, command),
                       intrinsics={c: env.camera_model(c)[0].tolist() for c in env.camera_names} if render else {})
-    episode.outcome = execute_command(env, command, policy, episode.steps, render, depth, max_steps)
+    noise = ActionNoise(action_noise, seed) if action_noise else None
+    episode.outcome = execute_command(env, command, policy, episode.steps, render, depth, max_steps, noise)
     return episode
 
 
 def execute_command(env, command: Command, policy=None, record: dict | None = None, render: bool = False,
-                    depth: bool = True, max_steps: int = MAX_STEPS) -> SkillOutcome:
+                    depth: bool = True, max_steps: int = MAX_STEPS, noise: ActionNoise | None = None) -> SkillOutcome:
     """Run one skill of `policy` (see `skills.policy`; default: the scripted expert) for `command`
     from the env's current state, then let the scene settle; the outcome by the thesis' metrics.
 
     With `record`, every step's state, proprioception, (rendered) observations, boxes,
-    action and phase are appended to it."""
+    action and phase are appended to it; with `noise`, the env executes `noise.perturb(action)`
+    while `record` keeps the policy's action."""
     policy = policy or ScriptedPolicy()
     policy.reset(env, command)
     monitor = EpisodeMonitor(env, command)
@@ -97,7 +102,7 @@ def execute_command(env, command: Command, policy=None, record: dict | None = No
         if record is not None:
             _append(record, "actions", action)
             _append(record, "phases", phase)
-        env.step(action)
+        env.step(noise.perturb(action) if noise is not None else action)
         monitor.update()
         steps += 1
     hold = np.zeros(env.action_dim)

@@ -18,13 +18,44 @@ import numpy as np
 from planner.files import write_atomic
 
 
-def cached(path: Path, cache: Path, settings: dict, render, version: dict, progress=None) -> dict[str, np.ndarray]:
-    """`render(path, progress=progress, **settings)`, from `cache` when rendered before by the same
-    renderer `version` with the same settings; `progress(n)` counts episodes either way."""
+def cached_all(paths: list[Path], cache: Path, settings: dict, render, version: dict, progress=None,
+               workers: int = 1) -> list[dict[str, np.ndarray]]:
+    """`cached` of every path, in order. With `workers` > 1 the datasets not in the cache yet are
+    first rendered in that many processes (one dataset each; `render` must be a module-level
+    function), and `progress` then counts a dataset's episodes when it is done."""
+    missing = [p for p in paths if not _file(p, cache, settings, version).exists()]
+    counted: set = set()
+    if workers > 1 and len(missing) > 1:
+        import multiprocessing as mp
+        from functools import partial
+
+        from skills.dataset import summary
+
+        job = partial(_render_into_cache, cache=cache, settings=settings, render=render, version=version)
+        with mp.get_context("spawn").Pool(min(workers, len(missing))) as pool:
+            for path in pool.imap_unordered(job, missing):
+                if progress:
+                    progress(summary(path)["episodes"])
+        counted = set(missing)
+    return [cached(p, cache, settings, render, version, None if p in counted else progress) for p in paths]
+
+
+def _render_into_cache(path: Path, cache: Path, settings: dict, render, version: dict) -> Path:
+    cached(path, cache, settings, render, version)
+    return path
+
+
+def _file(path: Path, cache: Path, settings: dict, version: dict) -> Path:
     key = hashlib.sha256(json.dumps({"file": str(Path(path).resolve()), "size": Path(path).stat().st_size,
                                      "mtime": Path(path).stat().st_mtime_ns, **version, **settings},
                                     sort_keys=True).encode()).hexdigest()[:16]
-    file = cache / f"{Path(path).stem}-{key}.npz"
+    return cache / f"{Path(path).stem}-{key}.npz"
+
+
+def cached(path: Path, cache: Path, settings: dict, render, version: dict, progress=None) -> dict[str, np.ndarray]:
+    """`render(path, progress=progress, **settings)`, from `cache` when rendered before by the same
+    renderer `version` with the same settings; `progress(n)` counts episodes either way."""
+    file = _file(path, cache, settings, version)
     if file.exists():
         if progress:
             from skills.dataset import summary

@@ -26,15 +26,24 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter, argparse.ArgumentDefau
 
 def positive(kind):
     """An argparse type: a finite `kind` (int or float) > 0."""
+    return _finite(kind, "> 0", lambda value: value > 0, "positive")
+
+
+def non_negative(kind):
+    """An argparse type: a finite `kind` (int or float) >= 0."""
+    return _finite(kind, ">= 0", lambda value: value >= 0, "non-negative")
+
+
+def _finite(kind, bound: str, holds, adjective: str):
     def parse(text):
         try:
             value = kind(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a {kind.__name__}, got '{text}'")
-        if not math.isfinite(value) or value <= 0:
-            raise argparse.ArgumentTypeError(f"must be a finite number > 0, got {text}")
+        if not math.isfinite(value) or not holds(value):
+            raise argparse.ArgumentTypeError(f"must be a finite number {bound}, got {text}")
         return value
-    parse.__name__ = f"positive {kind.__name__}"
+    parse.__name__ = f"{adjective} {kind.__name__}"
     return parse
 
 

@@ -5,8 +5,8 @@ import shutil
 
 import pytest
 
-from benchmarks.report import cell_values, load_reference, markdown_table, table, write_report
-from benchmarks.runner import Configuration, ResultsBusy, parse_configurations, results_lock, run_benchmark
+from benchmarks.report import load_reference, markdown_table, table, write_report
+from benchmarks.runner import ResultsBusy, parse_configurations, results_lock, run_benchmark
 from conftest import reference
 
 

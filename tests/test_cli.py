@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import REFERENCE, domain_files, reference
+from conftest import domain_files, reference
 from tamp.cli import main
 from tamp import exitcodes
 

@@ -51,6 +51,38 @@ def test_rendered_episode_round_trips_and_replays_exactly(tmp_path):
         assert list(f["mask"]) == ["blocks.red.slot"] and list(f["mask/blocks.red.slot"]) == [b"demo_0"]
 
 
+def test_action_noise_is_held_per_policy_step_and_spares_the_gripper():
+    from skills.action_noise import HOLD_STEPS, ActionNoise
+
+    action = np.array([0.1, -0.2, 0.3, 0.0, 0.0, 0.0, 1.0])
+    assert ActionNoise(0.0, seed=1).perturb(action) is action
+    noise = ActionNoise(0.3, seed=1)
+    executed = np.array([noise.perturb(action) for _ in range(2 * HOLD_STEPS)])
+    assert np.all(executed[:, -1] == 1.0) and np.all(np.abs(executed) <= 1.0)
+    first, second = executed[:HOLD_STEPS], executed[HOLD_STEPS:]
+    assert np.all(first == first[0]) and np.all(second == second[0]) and not np.allclose(first[0], second[0])
+    again = ActionNoise(0.3, seed=1)
+    np.testing.assert_array_equal(executed, [again.perturb(action) for _ in range(2 * HOLD_STEPS)])
+
+
+def test_noisy_collection_keeps_the_experts_labels_on_the_perturbed_states():
+    """DART: the states leave the clean run's path and every label is the expert's action there."""
+    from skills.scripted import ScriptedExpert
+
+    env = make_env("pick-place", robot="ur5e", camera_size=32)
+    clean = run_episode(env, "pick-place/red_box/bin1", seed=2, render=False)
+    noisy = run_episode(env, "pick-place/red_box/bin1", seed=2, render=False, action_noise=0.2)
+    assert noisy.outcome.success
+    steps = min(len(clean.steps["states"]), len(noisy.steps["states"]))
+    assert not np.allclose(np.asarray(clean.steps["states"][:steps]), np.asarray(noisy.steps["states"][:steps]))
+    env.restore_state(noisy.steps["states"][0])
+    expert = ScriptedExpert(env, noisy.command)  # replays the expert (still approaching) on the recorded states
+    for t in range(12):
+        env.restore_state(noisy.steps["states"][t])
+        np.testing.assert_allclose(expert.act()[0], noisy.steps["actions"][t], atol=1e-5)
+    env.close()
+
+
 def test_collection_killed_midway_resumes_and_reads_back_whole(tmp_path):
     out = tmp_path / "pp.hdf5"
     cmd = TAMP + ["collect", "--env", "pick-place", "--robot", "panda", "--variations", "1,6",
@@ -103,6 +135,8 @@ def test_resuming_with_other_settings_is_refused(tmp_path):
     (["collect", "--cubes", "red,pink,blue", "--out", "x.hdf5"], 2, "distinct cubes named by colour"),
     (["collect", "--episodes", "2", "--no-render", "--out", "."], 36, "a folder, not a dataset file"),
     (["collect", "--episodes", "0", "--out", "x.hdf5"], 2, "finite number > 0"),
+    (["collect", "--action-noise", "-0.1", "--out", "x.hdf5"], 2, "finite number >= 0"),
+    (["collect", "--action-noise", "nan", "--out", "x.hdf5"], 2, "finite number >= 0"),
 ])
 def test_collect_bad_input_is_one_line_and_a_distinct_exit_code(tmp_path, argv, code, message):
     junk = tmp_path / "junk.hdf5"

@@ -1,9 +1,7 @@
 """STRIPS-HGN: hypergraph, batching, loss, checkpoints, the hgn heuristic and its errors."""
 import json
 import shutil
-from pathlib import Path
 
-import numpy as np
 import pytest
 
 torch = pytest.importorskip("torch")

@@ -1,6 +1,7 @@
 """The OCCP / MOSAIC control heads: the discretised logistic mixture's likelihood and sampling."""
 import math
 
+import numpy as np
 import pytest
 import torch
 
@@ -141,6 +142,27 @@ def test_variant_names_parse_and_bad_ones_are_refused():
             parse_variant(bad)
 
 
+def test_the_grasp_phase_trains_both_modules_and_nothing_else_is_repeated():
+    from skills.policy.occp.data import grasp_for_both_modules
+    from skills.policy.occp.enable import placing_labels, reaching_also
+    from skills.scripted import PHASES
+
+    phases = np.array([PHASES.index(p) for p in ["approach"] * 3 + ["descend"] * 2 + ["grasp"] * 3 + ["lift"] * 2])
+    gripper = np.where(phases >= PHASES.index("grasp"), 1, -1)
+    placing = placing_labels(gripper)
+    assert placing.tolist() == [False] * 6 + [True] * 4  # the first close (step 5) is the reaching module's
+    assert np.flatnonzero(reaching_also(placing, phases)).tolist() == [6, 7]
+    steps = synthetic_steps()
+    steps.phase[:] = PHASES.index("lift")
+    steps.phase[[4, 5]] = PHASES.index("grasp")  # placing samples of episode 1 (3 per episode, the last 2 placing)
+    steps.phase[[0]] = PHASES.index("grasp")     # a reaching sample: not repeated
+    both, boxes = grasp_for_both_modules(steps, steps.boxes)
+    assert len(both) == len(steps) + 2 and boxes.shape == (len(steps) + 2, 2, 4)
+    np.testing.assert_array_equal(both.images[-2:], steps.images[[4, 5]])
+    assert both.placing[-2:].tolist() == [False, False] and both.placing[:len(steps)].tolist() == steps.placing.tolist()
+    assert both.episode[-2:].tolist() == [1, 1] and both.demos is steps.demos
+
+
 def test_step_labels_average_the_arm_and_take_the_last_gripper_command():
     import numpy as np
 
@@ -167,6 +189,7 @@ def synthetic_steps(n=24, seed=0):
         images=rng.integers(0, 255, (n, 32, 32, 3), dtype=np.uint8),
         boxes=rng.random((n, 2, 4), dtype=np.float32), proprio=rng.standard_normal((n, 15)).astype(np.float32),
         actions=rng.uniform(-1, 1, (n, 7)).astype(np.float32), placing=np.arange(n) % per >= per // 2,
+        phase=np.where(np.arange(n) % per >= per // 2, 4, 0).astype(np.int8),
         episode=np.repeat(np.arange(8), per), step=np.tile(np.arange(per) * 4, 8),
         variation=np.repeat(["blocks/red/green", "blocks/green/slot"] * 4, per),
         demos=rng.integers(0, 255, (4, 2, 16, 16, 3), dtype=np.uint8),
@@ -251,7 +274,8 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     net, config = load_policy(tmp_path / "p", "blocks")
     assert config["model"]["action_repeat"] == 8 and config["data"]["agent_episodes"] == 1
     assert 15 <= config["data"]["samples"] <= 30  # ~160 steps / 8
-    assert config["training"]["train_samples"] == config["data"]["samples"]  # one episode: nothing held out
+    # one episode: nothing held out; its grasp-phase samples train both modules
+    assert config["training"]["train_samples"] == config["data"]["samples"] + config["data"]["grasp_samples_for_both_modules"]
     assert json.loads((tmp_path / "p" / "config.json").read_text())["training"]["epochs_trained"] == 1
     # training on from those weights: another variant is refused before any work, the same one starts there
     common = ["--env", "blocks", "--data", str(tmp_path / "ur5e.hdf5"), str(tmp_path / "panda.hdf5"), "--epochs", "1",
@@ -279,6 +303,17 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     assert frames[0].shape == (256, 256, 3) and len(frames) == result["policy_steps"] > 1
     assert main(["eval-skill", "--policy", "scripted", "--env", "blocks", "--video", str(tmp_path / "v2")]) == 2
     assert "renders no frames" in capsys.readouterr().err
+    # rendering the datasets in two processes gives the samples the one process of training gave
+    from skills.policy.occp import data
+
+    c = net.config
+    paths = [tmp_path / "ur5e.hdf5", tmp_path / "panda.hdf5"]
+    sizes = (c.image_size, c.action_repeat, c.demo_frames, c.demo_size)
+    one = data.load(paths, "blocks", tmp_path / "cache", *sizes)
+    two = data.load(paths, "blocks", tmp_path / "cache2", *sizes, workers=2)
+    assert len(list((tmp_path / "cache2").iterdir())) == 2
+    for key in ("images", "boxes", "actions", "proprio", "demos"):
+        np.testing.assert_array_equal(getattr(one, key), getattr(two, key))
 
 
 class _Swapped:

@@ -121,7 +121,7 @@ def main() -> None:
              f"{config['model']['demo_size']} px demonstration frames.  ",
              f"Evaluation: {detection['episodes']} fresh episodes (seed {args.seed}), {detection['frames']} frames; "
              "top-scoring box per class counts (thesis protocol).", "",
-             f"| | Precision@0.5 | Recall@0.5 | IoU avg (target) | IoU avg (target-place) |",
+             "| | Precision@0.5 | Recall@0.5 | IoU avg (target) | IoU avg (target-place) |",
              "|---|---|---|---|---|",
              f"| this model | {' | '.join(fmt(v) for v in ours)} |",
              f"| thesis, {thesis['name']} ({'Table 2.1' if config['model']['variant'] == 'ctod' else 'Table 2.3'}) | "

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from perception.cod.config import COD_CLASSES
-from skills.render_cache import cached
+from skills.render_cache import cached_all
 
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"  # skills.demonstrations.DEMONSTRATOR
 REACHING_PHASES = ("approach", "descend", "grasp")  # the skill's reaching part; the rest is placing
@@ -137,8 +137,9 @@ def check_datasets(paths: list[Path], env: str) -> int:
 
 
 def load(paths: list[Path], env: str, cache: Path, image_size: int, agent_frames: int, demo_frames: int,
-         demo_size: int, progress=None) -> FrameSet:
-    """The frames of all `paths` (agent and demonstrator datasets of `env`), episodes numbered globally.
+         demo_size: int, progress=None, workers: int = 1) -> FrameSet:
+    """The frames of all `paths` (agent and demonstrator datasets of `env`), episodes numbered globally;
+    datasets not rendered yet are rendered in `workers` processes (`cached_all`).
 
     Raises DatasetError for a dataset of another env, and when no agent or no demonstrator
     episodes are among them."""
@@ -147,8 +148,7 @@ def load(paths: list[Path], env: str, cache: Path, image_size: int, agent_frames
     settings = dict(image_size=image_size, agent_frames=agent_frames, demo_frames=demo_frames, demo_size=demo_size)
     check_datasets(paths, env)
     agent, demo = [], []
-    for path in paths:
-        arrays = cached(path, cache, settings, render_dataset, {"labels": LABELS_VERSION}, progress)
+    for arrays in cached_all(paths, cache, settings, render_dataset, {"labels": LABELS_VERSION}, progress, workers):
         (agent if str(arrays["robot"]) == AGENT_ROBOT else demo).append(arrays)
     agent = [a for a in agent if "images" in a]
     demo = [d for d in demo if "demos" in d]  # a dataset of failed demonstrations only adds none

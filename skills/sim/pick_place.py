@@ -5,7 +5,6 @@ slot in a random order, at a random spot inside its slot.
 """
 from __future__ import annotations
 
-import numpy as np
 
 from skills.sim import load_robosuite
 

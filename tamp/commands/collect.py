@@ -4,7 +4,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive, variations_and_cubes
+from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, non_negative, positive,
+                            variations_and_cubes)
 from tamp.exitcodes import SUCCESS
 
 
@@ -29,6 +30,9 @@ def add_parser(sub) -> None:
     p.add_argument("--no-depth", action="store_true", help="store RGB only")
     p.add_argument("--eye-in-hand", action="store_true", help="also render the wrist camera")
     p.add_argument("--no-render", action="store_true", help="no images (states, actions and labels only)")
+    p.add_argument("--action-noise", type=non_negative(float), default=0.0, metavar="SIGMA",
+                   help="perturb the executed arm actions by Gaussian noise of this standard deviation, "
+                        "held 4 steps, while the labels stay the expert's (DART); 0: none")
     p.add_argument("--out", type=Path, help="the dataset file to write (required)")
     p.add_argument("--json", action="store_true", help="print a JSON summary")
     add_verbose(p)
@@ -57,7 +61,7 @@ def run(args) -> int:
     variations, cubes = variations_and_cubes(args.env, args.variations, args.cubes)
     apply_verbose(args)
     setup = env_args(args.env, args.robot, args.camera_size, not args.no_depth, args.eye_in_hand, cubes,
-                     not args.no_render)
+                     not args.no_render, args.action_noise)
     result = collect(args.out, setup, variations, args.episodes, args.workers, args.seed)
     if args.json:
         print(json.dumps(result))

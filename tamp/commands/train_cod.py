@@ -31,6 +31,8 @@ def add_parser(sub) -> None:
                    help="comma-separated variation keys validated on and never trained on (default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
     p.add_argument("--cache", type=Path, default=Path("runs/cod-frames"), help="rendered frames, per dataset")
+    p.add_argument("--render-workers", type=positive(int), default=1, metavar="N",
+                   help="render the datasets not in --cache yet in N processes (one dataset each)")
     p.add_argument("--init-from", type=Path, default=None, metavar="DIR",
                    help="start from this detector's weights (its --variant, --width and --image-size must be the ones given), "
                         "e.g. to train on relabelled or more data")
@@ -61,7 +63,7 @@ def run(args) -> int:
     holdout = [v for v in args.holdout_variations.split(",") if v]
     with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
         frames = data.load(args.data, args.env, args.cache, model_cfg.image_size, args.agent_frames,
-                           model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update)
+                           model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update, workers=args.render_workers)
     unknown = sorted(set(holdout) - set(frames.variation))
     if unknown:
         raise UsageError(f"--holdout-variations: {unknown[0]} is not a variation of the data")

@@ -35,6 +35,8 @@ def add_parser(sub) -> None:
                    help="comma-separated variation keys validated on and never trained on (default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
     p.add_argument("--cache", type=Path, default=Path("runs/policy-frames"), help="rendered frames, per dataset")
+    p.add_argument("--render-workers", type=positive(int), default=1, metavar="N",
+                   help="render the datasets not in --cache yet in N processes (one dataset each)")
     p.add_argument("--init-from", type=Path, default=None, metavar="DIR",
                    help="start from this policy's weights (same --variant and --action-repeat), with a new "
                         "schedule: to train on for more epochs or on more data")
@@ -80,7 +82,7 @@ def run(args) -> int:
     episodes = check_datasets(args.data, args.env)
     with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
         steps = data.load(args.data, args.env, args.cache, model_cfg.image_size, model_cfg.action_repeat,
-                          model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update)
+                          model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update, workers=args.render_workers)
     holdout = [v for v in args.holdout_variations.split(",") if v]
     unknown = sorted(set(holdout) - set(steps.variation))
     if unknown:
@@ -90,12 +92,16 @@ def run(args) -> int:
         with tqdm(total=len(steps), desc="detector boxes", unit="frame") as bar:
             from skills.policy.occp.boxes import detector_boxes
             boxes = detector_boxes(steps, detector, progress=bar.update)
-    print(f"{len(steps)} samples of {len(set(steps.episode))} episodes, {len(steps.demos)} demonstrations, "
-          f"{len(set(steps.variation))} variations")
+    rendered = len(steps)
+    if model_cfg.base == "mosaic-cod":
+        steps, boxes = data.grasp_for_both_modules(steps, boxes)
+    print(f"{rendered} samples of {len(set(steps.episode))} episodes ({len(steps) - rendered} grasp-phase samples "
+          f"also for the reaching module), {len(steps.demos)} demonstrations, {len(set(steps.variation))} variations")
     cfg = PolicyTrainConfig(epochs=args.epochs, lr=args.lr, demos_per_batch=args.batch_demos,
                             holdout_variations=holdout, seed=args.seed)
     metadata = {"env": args.env, "code_version": __version__, "cod": str(args.cod) if detector is not None else None,
-                "data": {"datasets": [str(p) for p in args.data], "samples": len(steps),
+                "data": {"datasets": [str(p) for p in args.data], "samples": rendered,
+                         "grasp_samples_for_both_modules": len(steps) - rendered,
                          "agent_episodes": int(len(set(steps.episode))), "demonstrations": int(len(steps.demos)),
                          "variations": int(len(set(steps.variation)))},
                 **({"init_from": str(args.init_from)} if start is not None else {})}

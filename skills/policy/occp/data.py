@@ -18,11 +18,11 @@ from pathlib import Path
 
 import numpy as np
 
-from skills.policy.occp.enable import placing_labels
-from skills.render_cache import cached
+from skills.policy.occp.enable import placing_labels, reaching_also
+from skills.render_cache import cached_all
 
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"
-RENDER_VERSION = {"occp-steps": 1}
+RENDER_VERSION = {"occp-steps": 2}
 PROPRIO_KEYS = ("robot0_joint_pos", "robot0_gripper_qpos", "robot0_eef_pos")
 
 
@@ -35,6 +35,7 @@ class PolicySteps:
     proprio: np.ndarray         # (N, 15) float32
     actions: np.ndarray         # (N, 7) float32 labels in [-1, 1]
     placing: np.ndarray         # (N,) bool: the placing module acts
+    phase: np.ndarray           # (N,) int8 the expert's phase (skills.scripted.PHASES) at the sample's step
     episode: np.ndarray         # (N,) int64 global agent-episode id
     step: np.ndarray            # (N,) int64 control step of the sample in its episode
     variation: np.ndarray       # (N,) str
@@ -43,6 +44,23 @@ class PolicySteps:
 
     def __len__(self) -> int:
         return len(self.images)
+
+    def take(self, idx: np.ndarray, placing: np.ndarray) -> PolicySteps:
+        """The samples `idx` (repeats allowed), acted on by the modules `placing`; same demonstrations."""
+        per_sample = {k: getattr(self, k)[idx] for k in ("images", "boxes", "proprio", "actions", "phase",
+                                                          "episode", "step", "variation")}
+        return PolicySteps(placing=np.asarray(placing, bool), demos=self.demos, demo_variation=self.demo_variation,
+                           **per_sample)
+
+
+def grasp_for_both_modules(steps: PolicySteps, boxes: np.ndarray) -> tuple[PolicySteps, np.ndarray]:
+    """`steps` and their input `boxes` with each grasp-phase sample added once more for the reaching
+    module (`enable.reaching_also`); unchanged when no module switch is learned (the variant decides
+    whether the placing flag is used at all)."""
+    again = np.flatnonzero(reaching_also(steps.placing, steps.phase))
+    idx = np.concatenate([np.arange(len(steps)), again])
+    placing = np.concatenate([steps.placing, np.zeros(len(again), bool)])
+    return steps.take(idx, placing), boxes[idx]
 
 
 def step_labels(actions: np.ndarray, repeat: int) -> tuple[np.ndarray, np.ndarray]:
@@ -92,29 +110,30 @@ def _add_agent_episode(out: dict, env, index: int, ep: dict, image_size: int, re
     rows = [names.index(command["pick"]), names.index(command["place"])]
     starts, labels = step_labels(ep["actions"], repeat)
     placing = placing_labels(np.asarray(ep["actions"])[:, -1])
+    phases = np.asarray(ep["phases"])
     proprio = np.concatenate([np.asarray(ep[f"obs/{k}"], np.float32) for k in PROPRIO_KEYS], axis=1)
     for t, label in zip(starts, labels):
         env.restore_state(ep["states"][t])
         boxes = env.ground_truth_boxes("front")[rows] / image_size
         for key, value in (("images", env.camera_image("front", depth=False)["rgb"]),
                            ("boxes", boxes.astype(np.float32)), ("proprio", proprio[t]), ("actions", label),
-                           ("placing", placing[t]), ("episode", index), ("step", t),
+                           ("placing", placing[t]), ("phase", phases[t]), ("episode", index), ("step", t),
                            ("variation", attrs["variation"])):
             out.setdefault(key, []).append(value)
 
 
 def load(paths: list[Path], env: str, cache: Path, image_size: int, repeat: int, demo_frames: int,
-         demo_size: int, progress=None) -> PolicySteps:
+         demo_size: int, progress=None, workers: int = 1) -> PolicySteps:
     """The samples of all `paths` (agent and demonstrator datasets of `env`), episodes numbered
-    globally. DatasetError for a dataset of another env, or without agent or demonstrator episodes."""
+    globally; datasets not rendered yet are rendered in `workers` processes (`cached_all`).
+    DatasetError for a dataset of another env, or without agent or demonstrator episodes."""
     from perception.cod.data import check_datasets
     from skills.errors import DatasetError
 
     settings = dict(image_size=image_size, repeat=repeat, demo_frames=demo_frames, demo_size=demo_size)
     check_datasets(paths, env)
     agent, demo = [], []
-    for path in paths:
-        arrays = cached(path, cache, settings, render_steps, RENDER_VERSION, progress)
+    for arrays in cached_all(paths, cache, settings, render_steps, RENDER_VERSION, progress, workers):
         (agent if str(arrays["robot"]) == AGENT_ROBOT else demo).append(arrays)
     agent = [a for a in agent if "images" in a]
     demo = [d for d in demo if "demos" in d]
@@ -124,6 +143,6 @@ def load(paths: list[Path], env: str, cache: Path, image_size: int, repeat: int,
     offsets = np.cumsum([0] + [int(a["episode"].max()) + 1 for a in agent[:-1]])
     cat = lambda key, parts: np.concatenate([p[key] for p in parts])
     return PolicySteps(cat("images", agent), cat("boxes", agent), cat("proprio", agent), cat("actions", agent),
-                       cat("placing", agent).astype(bool),
+                       cat("placing", agent).astype(bool), cat("phase", agent).astype(np.int8),
                        np.concatenate([a["episode"] + o for a, o in zip(agent, offsets)]), cat("step", agent),
                        cat("variation", agent).astype(str), cat("demos", demo), cat("demo_variation", demo).astype(str))

@@ -1,6 +1,7 @@
 """OCCP's enable signal: which control module acts. The reaching module acts from the start; at
 its first predicted gripper close control passes to the placing module, for good (the thesis'
-MOSAIC-COD). Training labels follow the same rule on the expert's actions."""
+MOSAIC-COD). Training labels follow the same rule on the expert's actions, and the expert's
+grasp phase (the arm still at the object, the gripper closing) trains both modules."""
 from __future__ import annotations
 
 import numpy as np
@@ -24,3 +25,15 @@ def placing_labels(gripper: np.ndarray) -> np.ndarray:
     closed = np.asarray(gripper) > 0
     first = int(np.argmax(closed)) if closed.any() else len(closed)
     return np.arange(len(closed)) > first
+
+
+def reaching_also(placing: np.ndarray, phases: np.ndarray) -> np.ndarray:
+    """Per step, whether a placing step also trains the reaching module: the expert's grasp phase.
+
+    The reaching module's one cue is to close the gripper at the object, and by `placing_labels`
+    alone only its last step (the first close) shows it: one positive in about 20 steps, too rare
+    for the mixture to put more than half its mass on closing. The grasp phase that follows shows
+    the same state with the same label; its steps are given to both modules."""
+    from skills.scripted import PHASES
+
+    return np.asarray(placing, bool) & (np.asarray(phases) == PHASES.index("grasp"))
