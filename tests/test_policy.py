@@ -230,7 +230,7 @@ def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_pa
     with torch.no_grad():
         args = (batch["images"], tokens, batch["boxes"], batch["proprio"], batch["placing"])
         assert torch.equal(net(*args), again(*args))
-    assert config["format"] == "occp/2" and config["model"]["variant"] == "mosaic-cod"
+    assert config["format"] == "occp/3" and config["model"]["variant"] == "mosaic-cod"
     with pytest.raises(Exception, match="trained on 'blocks', not 'pick-place'"):
         load_policy(tmp_path / "straight", "pick-place")
 
@@ -425,7 +425,7 @@ def test_a_checkpoint_of_an_older_format_version_asks_to_be_trained_again(tmp_pa
     from skills.policy.occp.checkpoint import load_policy
 
     (tmp_path / "config.json").write_text(json.dumps({"format": "occp/1"}))
-    with pytest.raises(CheckpointError, match=r"another format version \('occp/1'; this code reads 'occp/2'\): "
+    with pytest.raises(CheckpointError, match=r"another format version \('occp/1'; this code reads 'occp/3'\): "
                                               "train it again"):
         load_policy(tmp_path)
     (tmp_path / "config.json").write_text(json.dumps({"format": "cod/1"}))
@@ -452,3 +452,27 @@ def test_the_embedding_gate_starts_closed_and_passes_the_image_once_open():
             assert not torch.equal(out(b["images"]), out(other))
             out(b["images"]).sum().backward()
             assert net.backbone.encoder.net[0].weight.grad.abs().sum() > 0
+
+
+@pytest.mark.parametrize("variant", ["mosaic-cod-p", "mosaic-ctod", "mosaic-p"])
+def test_standardising_the_inputs_keeps_the_outputs_and_centres_the_first_layer(variant):
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    b = tiny_batch()
+    b["proprio"] = 0.5 + 0.01 * torch.randn_like(b["proprio"])  # end-effector-like: large mean, small spread
+    net = PolicyNet(PolicyConfig(variant=variant, **TINY_POLICY)).eval()
+    tokens = net.backbone.demo_tokens(b["demos"]).repeat_interleave(b["per_demo"], dim=0)
+    out = lambda: net(b["images"], tokens, b["boxes"], b["proprio"], b["placing"])
+    before = out()
+    net.standardise_inputs(b["boxes"], b["proprio"])
+    torch.testing.assert_close(out(), before, atol=1e-4, rtol=1e-4)
+    net.standardise_inputs(b["boxes"] * 2, b["proprio"] + 1)  # again, from other statistics
+    torch.testing.assert_close(out(), before, atol=1e-4, rtol=1e-4)
+    module = net.control["reach" if variant.startswith("mosaic-cod") else "control"]
+    if variant.endswith("-p"):
+        torch.testing.assert_close(module.extra_mean[-15:], b["proprio"].mean(0) + 1)
+        assert (module.extra_std[-15:] < 0.05).all()  # the small spread is scaled up, not left as is
+    if variant != "mosaic-p":
+        torch.testing.assert_close(module.extra_mean[:4], 2 * b["boxes"][:, 0].mean(0))

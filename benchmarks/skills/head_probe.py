@@ -37,13 +37,16 @@ class Head(nn.Module):
 
 
 def probe(x: torch.Tensor, y: torch.Tensor, lr: float, batch: int, steps: int, noise: int = 0, gated: bool = False,
-          seed: int = 0) -> tuple[float, np.ndarray]:
-    """(validation NLL, R^2 of the mode per dimension) of a head trained on 90% of the samples."""
+          standardise: bool = False, seed: int = 0) -> tuple[float, np.ndarray]:
+    """(validation NLL, R^2 of the mode per dimension) of a head trained on 90% of the samples;
+    `standardise`: inputs scaled to zero mean and unit variance over the training samples."""
     from skills.policy import mixture
 
     order = torch.randperm(len(x), generator=torch.Generator().manual_seed(seed))
     cut = int(0.9 * len(x))
     train, val = order[:cut], order[cut:]
+    if standardise:
+        x = (x - x[train].mean(0)) / x[train].std(0).clamp_min(1e-6)
     torch.manual_seed(seed)
     head = Head(x.shape[1], y.shape[1], noise, gated)
     opt = torch.optim.AdamW(head.parameters(), lr=lr, weight_decay=1e-4)
@@ -66,8 +69,8 @@ def main() -> None:
     ap.add_argument("--data", type=Path, nargs="+", required=True)
     ap.add_argument("--env", required=True)
     ap.add_argument("--runs", nargs="+", default=["5e-4:32", "2e-3:32", "2e-3:64", "2e-3:128"],
-                    metavar="LR:BATCH[:NOISE[:gated]]", help="NOISE: that many N(0, 1) inputs added; gated: scaled "
-                    "by a learned scalar from 0")
+                    metavar="LR:BATCH[:NOISE[:gated]][:norm]", help="NOISE: that many N(0, 1) inputs added; "
+                    "gated: scaled by a learned scalar from 0; norm: inputs standardised")
     ap.add_argument("--steps", type=int, default=2700)
     ap.add_argument("--cache", type=Path, default=Path("runs/policy-frames"))
     args = ap.parse_args()
@@ -84,9 +87,10 @@ def main() -> None:
     print("| lr | batch | noise inputs | val NLL | R^2 of the mode: x, y, z, rx, ry, rz, gripper |\n|---|---|---|---|---|")
     for run in args.runs:
         lr, batch, *rest = run.split(":")
-        noise, gated = int(rest[0]) if rest else 0, rest[1:] == ["gated"]
-        nll, r2 = probe(x, y, float(lr), int(batch), args.steps, noise, gated)
-        print(f"| {lr} | {batch} | {noise}{' gated' if gated else ''} | {nll:.2f} | "
+        flags = {f for f in rest if not f.isdigit()}
+        noise, gated, norm = int(next((f for f in rest if f.isdigit()), 0)), "gated" in flags, "norm" in flags
+        nll, r2 = probe(x, y, float(lr), int(batch), args.steps, noise, gated, norm)
+        print(f"| {lr} | {batch} | {noise}{' gated' if gated else ''}{' standardised' if norm else ''} | {nll:.2f} | "
               f"{', '.join(f'{v:.2f}' for v in r2)} |", flush=True)
 
 

@@ -1,5 +1,6 @@
-"""MOSAIC / OCCP checkpoints (format "occp/2": the flattened spatial read-out and the gated
-embedding; "occp/1" folders are refused as another format version): see `planner.checkpoints`
+"""MOSAIC / OCCP checkpoints (format "occp/3": the flattened spatial read-out, the gated
+embedding and the control modules' input statistics; "occp/1" and "occp/2" folders are refused
+as another format version): see `planner.checkpoints`
 for the folder layout and the checks that raise CheckpointError with one line naming the file
 and the problem."""
 from __future__ import annotations
@@ -9,7 +10,7 @@ from pathlib import Path
 from planner.checkpoints import load_weights, read_checkpoint_config, write_checkpoint
 from planner.errors import CheckpointError
 
-FORMAT = "occp/2"
+FORMAT = "occp/3"
 
 
 def save_policy(model, out_dir: str | Path, metadata: dict) -> None:

@@ -71,19 +71,37 @@ class ControlModule(nn.Module):
     enters scaled by a learned gate that starts at 0 (as in ReZero): early in training z varies
     little with the scene, and fed at full scale it slowed the fit of the box and proprioception
     inputs (benchmarks/skills/README.md); the gate opens as far as z helps. (`mosaic`, with z as
-    its only input, has no gate.)"""
+    its only input, has no gate.) The box and proprioception enter standardised by the training
+    samples' statistics (`standardise`; identity until set): the box moves a few hundredths of the
+    image between scenes and the end effector a few centimetres, which unscaled inputs let the
+    MLP fit slowly and coarsely (the head probe's R^2 of y rose from 0.60 to 0.83)."""
 
     def __init__(self, c: PolicyConfig, box: bool):
         super().__init__()
-        inputs = c.embedding + (4 if box else 0) + (PROPRIO_DIM if c.proprio else 0)
-        self.z_gate = nn.Parameter(torch.zeros(1)) if inputs > c.embedding else None  # mosaic: z is all it has
-        self.net = nn.Sequential(nn.Linear(inputs, c.hidden), nn.ReLU(inplace=True),
+        extra = (4 if box else 0) + (PROPRIO_DIM if c.proprio else 0)
+        self.z_gate = nn.Parameter(torch.zeros(1)) if extra else None  # mosaic: z is all it has
+        self.register_buffer("extra_mean", torch.zeros(extra))
+        self.register_buffer("extra_std", torch.ones(extra))
+        self.net = nn.Sequential(nn.Linear(c.embedding + extra, c.hidden), nn.ReLU(inplace=True),
                                  nn.Linear(c.hidden, c.hidden), nn.ReLU(inplace=True),
                                  nn.Linear(c.hidden, ACTION_DIM * 3 * c.mixtures))
 
     def forward(self, z, *extra):
-        x = torch.cat([z if self.z_gate is None else self.z_gate * z, *extra], 1)
+        if self.z_gate is None:
+            return self.net(z).view(len(z), ACTION_DIM, -1)
+        x = torch.cat([self.z_gate * z, (torch.cat(extra, 1) - self.extra_mean) / self.extra_std], 1)
         return self.net(x).view(len(x), ACTION_DIM, -1)
+
+    @torch.no_grad()
+    def standardise(self, mean: torch.Tensor, std: torch.Tensor) -> None:
+        """Standardise the extra inputs by (mean, std) from now on; the first layer is rescaled so
+        that the module's outputs do not change (a module trained on other statistics trains on)."""
+        first = self.net[0]
+        w = first.weight[:, first.in_features - len(self.extra_std):]  # the extra inputs' columns (a view)
+        first.bias += w @ ((mean - self.extra_mean) / self.extra_std)
+        w *= std / self.extra_std
+        self.extra_mean.copy_(mean)
+        self.extra_std.copy_(std)
 
 
 class PolicyNet(nn.Module):
@@ -99,16 +117,28 @@ class PolicyNet(nn.Module):
                                       for name in config.modules})
 
     def forward(self, images, demo_tokens, boxes=None, proprio=None, placing=None) -> torch.Tensor:
-        c = self.config
         z = self.backbone(images, demo_tokens)
-        extra = [proprio] if c.proprio else []
+        out = {name: self.control[name](z, *extra) for name, extra in self._extras(boxes, proprio).items()}
+        if "control" in out:
+            return out["control"]
+        return torch.where(placing.view(-1, 1, 1), out["place"], out["reach"])
+
+    def _extras(self, boxes, proprio) -> dict[str, list[torch.Tensor]]:
+        """Per control module, the inputs besides z: its box (target or place) and proprioception."""
+        c = self.config
+        p = [proprio] if c.proprio else []
         if c.base == "mosaic":
-            return self.control["control"](z, *extra)
+            return {"control": p}
         if c.base == "mosaic-ctod":
-            return self.control["control"](z, boxes[:, 0], *extra)
-        reach = self.control["reach"](z, boxes[:, 0], *extra)
-        place = self.control["place"](z, boxes[:, 1], *extra)
-        return torch.where(placing.view(-1, 1, 1), place, reach)
+            return {"control": [boxes[:, 0], *p]}
+        return {"reach": [boxes[:, 0], *p], "place": [boxes[:, 1], *p]}
+
+    def standardise_inputs(self, boxes: torch.Tensor, proprio: torch.Tensor) -> None:
+        """Set each control module's input statistics from these (training) samples."""
+        for name, extra in self._extras(boxes, proprio).items():
+            if extra:
+                x = torch.cat(extra, 1)
+                self.control[name].standardise(x.mean(0), x.std(0).clamp_min(1e-4))
 
     def loss(self, batch: dict) -> torch.Tensor:
         """Behaviour cloning (eq. 3.6): the negative log-likelihood of the expert's actions."""

@@ -1,5 +1,6 @@
 """Behaviour cloning of the MOSAIC / OCCP policies: the mixture's negative log-likelihood (eq. 3.6),
-AdamW, gradient-norm clipping, warm-up and cosine decay, the validation split by whole agent episodes (or, with `holdout_variations`,
+AdamW, gradient-norm clipping, warm-up and cosine decay, the control modules' inputs standardised
+by the training samples' statistics, the validation split by whole agent episodes (or, with `holdout_variations`,
 whole variations: the thesis' Table 3.12). A batch holds `demos_per_batch` demonstrations and,
 for each, `steps_per_demo` samples of its variation from other episodes; each demonstration's
 tokens are computed once for its samples. Deterministic for a seed and resumable after a kill:
@@ -61,6 +62,8 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     if start is not None:
         model.load_state_dict(start.state_dict())
     train_idx, val_idx = split_episodes(steps, cfg)
+    model.standardise_inputs(torch.from_numpy(np.nan_to_num(boxes[train_idx], nan=0.0)),
+                             torch.from_numpy(steps.proprio[train_idx]))
     batches = math.ceil(len(make_groups(steps, train_idx, cfg.steps_per_demo, np.random.default_rng(0)))
                         / cfg.demos_per_batch)
     total_steps = max(1, batches * cfg.epochs)
