@@ -4,7 +4,7 @@
 The cache file is `cache/<dataset name>-<hash>.npz` (plain arrays, no pickles, written
 atomically), the hash over the dataset's path, size and modification time, the renderer's
 version and its settings: a changed dataset or setting renders again, and a killed run
-re-renders at most the dataset it was on.
+re-renders at most the datasets it was on (one per rendering process).
 """
 from __future__ import annotations
 
@@ -27,15 +27,16 @@ def cached_all(paths: list[Path], cache: Path, settings: dict, render, version: 
     counted: set = set()
     if workers > 1 and len(missing) > 1:
         import multiprocessing as mp
-        from functools import partial
+        from concurrent.futures import ProcessPoolExecutor, as_completed
 
         from skills.dataset import summary
 
-        job = partial(_render_into_cache, cache=cache, settings=settings, render=render, version=version)
-        with mp.get_context("spawn").Pool(min(workers, len(missing))) as pool:
-            for path in pool.imap_unordered(job, missing):
+        # a worker that dies (out of memory, a simulator crash) raises BrokenProcessPool here, not a hang
+        with ProcessPoolExecutor(min(workers, len(missing)), mp_context=mp.get_context("spawn")) as pool:
+            jobs = [pool.submit(_render_into_cache, p, cache, settings, render, version) for p in missing]
+            for job in as_completed(jobs):
                 if progress:
-                    progress(summary(path)["episodes"])
+                    progress(summary(job.result())["episodes"])
         counted = set(missing)
     return [cached(p, cache, settings, render, version, None if p in counted else progress) for p in paths]
 

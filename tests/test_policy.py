@@ -277,6 +277,8 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     # one episode: nothing held out; its grasp-phase samples train both modules
     assert config["training"]["train_samples"] == config["data"]["samples"] + config["data"]["grasp_samples_for_both_modules"]
     assert json.loads((tmp_path / "p" / "config.json").read_text())["training"]["epochs_trained"] == 1
+    for module in net.control.values():  # the training samples' statistics, stored with the weights
+        assert not torch.equal(module.extra_std, torch.ones_like(module.extra_std))
     # training on from those weights: another variant is refused before any work, the same one starts there
     common = ["--env", "blocks", "--data", str(tmp_path / "ur5e.hdf5"), str(tmp_path / "panda.hdf5"), "--epochs", "1",
               "--action-repeat", "8", "--cache", str(tmp_path / "cache"), "--init-from", str(tmp_path / "p")]
@@ -470,6 +472,11 @@ def test_standardising_the_inputs_keeps_the_outputs_and_centres_the_first_layer(
     torch.testing.assert_close(out(), before, atol=1e-4, rtol=1e-4)
     net.standardise_inputs(b["boxes"] * 2, b["proprio"] + 1)  # again, from other statistics
     torch.testing.assert_close(out(), before, atol=1e-4, rtol=1e-4)
+    weights = {k: v.clone() for k, v in net.state_dict().items() if "extra_" not in k}
+    net.standardise_inputs(b["boxes"], b["proprio"], keep_outputs=False)  # a fresh model: weights kept as drawn
+    assert all(torch.equal(v, net.state_dict()[k]) for k, v in weights.items())
+    assert not torch.allclose(out(), before, atol=1e-3)
+    net.standardise_inputs(b["boxes"] * 2, b["proprio"] + 1)
     module = net.control["reach" if variant.startswith("mosaic-cod") else "control"]
     if variant.endswith("-p"):
         torch.testing.assert_close(module.extra_mean[-15:], b["proprio"].mean(0) + 1)

@@ -55,8 +55,9 @@ class PolicySteps:
 
 def grasp_for_both_modules(steps: PolicySteps, boxes: np.ndarray) -> tuple[PolicySteps, np.ndarray]:
     """`steps` and their input `boxes` with each grasp-phase sample added once more for the reaching
-    module (`enable.reaching_also`); unchanged when no module switch is learned (the variant decides
-    whether the placing flag is used at all)."""
+    module (`enable.reaching_also`), for the variants with a module switch (mosaic-cod). A copy
+    keeps its episode, so it falls on the same side of the validation split; validation losses
+    count it twice too."""
     again = np.flatnonzero(reaching_also(steps.placing, steps.phase))
     idx = np.concatenate([np.arange(len(steps)), again])
     placing = np.concatenate([steps.placing, np.zeros(len(again), bool)])

@@ -19,6 +19,7 @@ from skills.policy.occp.config import ACTION_DIM, PROPRIO_DIM, PolicyConfig
 
 STRIDE = 16
 SPATIAL_DIM = 8  # channels per agent token in the flattened read-out
+MIN_STD = 1e-2  # the smallest input spread standardisation divides by (boxes and joints vary by more)
 
 
 class FrameEncoder(nn.Module):
@@ -93,13 +94,16 @@ class ControlModule(nn.Module):
         return self.net(x).view(len(x), ACTION_DIM, -1)
 
     @torch.no_grad()
-    def standardise(self, mean: torch.Tensor, std: torch.Tensor) -> None:
-        """Standardise the extra inputs by (mean, std) from now on; the first layer is rescaled so
-        that the module's outputs do not change (a module trained on other statistics trains on)."""
-        first = self.net[0]
-        w = first.weight[:, first.in_features - len(self.extra_std):]  # the extra inputs' columns (a view)
-        first.bias += w @ ((mean - self.extra_mean) / self.extra_std)
-        w *= std / self.extra_std
+    def standardise(self, mean: torch.Tensor, std: torch.Tensor, keep_outputs: bool = True) -> None:
+        """Standardise the extra inputs by (mean, std) from now on. With `keep_outputs` the first
+        layer is rescaled so that the module's outputs do not change (a module trained on other
+        statistics trains on); without, a fresh module keeps its initialisation on the
+        standardised inputs."""
+        if keep_outputs:
+            first = self.net[0]
+            w = first.weight[:, first.in_features - len(self.extra_std):]  # the extra inputs' columns (a view)
+            first.bias += w @ ((mean - self.extra_mean) / self.extra_std)
+            w *= std / self.extra_std
         self.extra_mean.copy_(mean)
         self.extra_std.copy_(std)
 
@@ -133,12 +137,15 @@ class PolicyNet(nn.Module):
             return {"control": [boxes[:, 0], *p]}
         return {"reach": [boxes[:, 0], *p], "place": [boxes[:, 1], *p]}
 
-    def standardise_inputs(self, boxes: torch.Tensor, proprio: torch.Tensor) -> None:
-        """Set each control module's input statistics from these (training) samples."""
+    def standardise_inputs(self, boxes: torch.Tensor, proprio: torch.Tensor, keep_outputs: bool = True) -> None:
+        """Set each control module's input statistics from these (training) samples (a spread
+        below `MIN_STD` counts as `MIN_STD`: a nearly constant input is not blown up); see
+        `ControlModule.standardise` for `keep_outputs`."""
         for name, extra in self._extras(boxes, proprio).items():
             if extra:
                 x = torch.cat(extra, 1)
-                self.control[name].standardise(x.mean(0), x.std(0).clamp_min(1e-4))
+                std = x.std(0) if len(x) > 1 else torch.ones(x.shape[1])
+                self.control[name].standardise(x.mean(0), std.clamp_min(MIN_STD), keep_outputs)
 
     def loss(self, batch: dict) -> torch.Tensor:
         """Behaviour cloning (eq. 3.6): the negative log-likelihood of the expert's actions."""

@@ -63,7 +63,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
         model.load_state_dict(start.state_dict())
     train_idx, val_idx = split_episodes(steps, cfg)
     model.standardise_inputs(torch.from_numpy(np.nan_to_num(boxes[train_idx], nan=0.0)),
-                             torch.from_numpy(steps.proprio[train_idx]))
+                             torch.from_numpy(steps.proprio[train_idx]), keep_outputs=start is not None)
     batches = math.ceil(len(make_groups(steps, train_idx, cfg.steps_per_demo, np.random.default_rng(0)))
                         / cfg.demos_per_batch)
     total_steps = max(1, batches * cfg.epochs)
