@@ -17,6 +17,7 @@ the image it saw (scaled to `VIDEO_SIZE`) with the boxes it was fed and the acti
 from __future__ import annotations
 
 import time
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +32,7 @@ DEFAULT_MODEL = Path("checkpoints/occp-blocks")
 RELEASE_STEPS = 3
 REACHING_PHASE, PLACING_PHASE = 0, 4  # indices into skills.scripted.PHASES: approach, move
 VIDEO_SIZE = 256
+CLOSE_RULE = "sample"  # or "threshold": see LearnedPolicy._closes
 
 
 class LearnedPolicy:
@@ -59,6 +61,7 @@ class LearnedPolicy:
             self.tokens = self.net.backbone.demo_tokens(frames)
             self.embedding = self.detector.embed_demo(frames)[0] if self.detector is not None else None
         self.env, self.command = env, command
+        self.rng = np.random.default_rng(zlib.crc32(np.ascontiguousarray(env.flat_state()).tobytes()))  # per scene
         self.enable = EnableSignal()
         self.steps, self.released, self.action = 0, 0, None
         self.done = False
@@ -87,7 +90,7 @@ class LearnedPolicy:
         with torch.inference_mode():
             params = self.net(tensor, self.tokens, boxes, proprio, torch.tensor([self.enable.placing]))
         action = mixture.mode(params)[0].numpy().astype(np.float64)
-        action[-1] = 1.0 if mixture.mass_above(params)[0, -1] > 0.5 else -1.0  # the gripper: close or open
+        action[-1] = 1.0 if self._closes(float(mixture.mass_above(params)[0, -1])) else -1.0
         was_placing = self.enable.placing
         self.enable.update(action)
         self.released = self.released + 1 if was_placing and action[-1] < 0 else 0
@@ -97,6 +100,17 @@ class LearnedPolicy:
         if self.frames is not None:
             self.frames.append(self._annotated(image, was_placing))
         return action
+
+    def _closes(self, mass_above: float) -> bool:
+        """The gripper command from the mixture's mass on closing. While reaching (mosaic-cod), the
+        close is drawn from that mass: it is a one-time event (control then passes to the placing
+        module), and the reaching module's mass where the expert would close stays below one half
+        when the arm waits a centimetre off the expert's grasp point (benchmarks/skills/README.md);
+        drawn at every policy step, it closes within a few steps there and seldom on the way. Else
+        the gripper closes where more than half the mass is above 0."""
+        if self.c.base == "mosaic-cod" and not self.enable.placing and CLOSE_RULE == "sample":
+            return bool(self.rng.random() < mass_above)
+        return mass_above > 0.5
 
     def _annotated(self, image: np.ndarray, placing: bool) -> np.ndarray:
         """A copy of the frame at VIDEO_SIZE with the fed boxes (target red, place green) and the module acting."""
