@@ -483,3 +483,20 @@ def test_standardising_the_inputs_keeps_the_outputs_and_centres_the_first_layer(
         assert (module.extra_std[-15:] < 0.05).all()  # the small spread is scaled up, not left as is
     if variant != "mosaic-p":
         torch.testing.assert_close(module.extra_mean[:4], 2 * b["boxes"][:, 0].mean(0))
+
+
+def test_the_reaching_close_is_drawn_from_the_mass_and_the_placing_gripper_thresholded():
+    from skills.policy.learned import LearnedPolicy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.enable import EnableSignal
+
+    policy = object.__new__(LearnedPolicy)  # the decision alone: no checkpoint needed
+    policy.c, policy.enable = PolicyConfig(variant="mosaic-cod-p"), EnableSignal()
+    policy.rng = np.random.default_rng(0)
+    draws = [policy._closes(0.2) for _ in range(2000)]
+    assert abs(np.mean(draws) - 0.2) < 0.03  # reaching: a close with probability 0.2 per policy step
+    assert not any(policy._closes(0.0) for _ in range(100)) and all(policy._closes(1.0) for _ in range(100))
+    policy.enable.update([0, 0, 0, 0, 0, 0, 1])  # placing from now on: more than half the mass
+    assert [policy._closes(m) for m in (0.2, 0.49, 0.51, 0.9)] == [False, False, True, True]
+    policy.c, policy.enable = PolicyConfig(variant="mosaic-ctod"), EnableSignal()  # one module: thresholded
+    assert [policy._closes(m) for m in (0.2, 0.49, 0.51)] == [False, False, True]

@@ -6,8 +6,9 @@ maker (the scripted Panda on a fresh scene) and embedded once, for the policy an
 detector. Per policy step (every `action_repeat` control steps, the camera is rendered only
 then): the front image, proprioception and the boxes the variant sees (the detector's top
 target and place boxes, or the ground truth for -gt-bb) give the mixture; the arm's action is
-the mixture's mode, the gripper's is close (+1) where the mixture puts more than half its mass
-above 0, else open (-1), repeated until the next policy step; the enable signal picks the module. The skill is
+the mixture's mode, the gripper's is close (+1) or open (-1) by `_closes` (the reaching module's
+close drawn from the mixture's mass above 0, else more than half that mass), repeated until the
+next policy step; the enable signal picks the module. The skill is
 done once the placing module has opened the gripper again for `RELEASE_STEPS` policy steps.
 The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
 where training ran) unless one is given. With `frames` set to a list, every policy step appends
