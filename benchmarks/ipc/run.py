@@ -3,7 +3,8 @@ problems of one version of each domain of the optimal STRIPS track of the Fast D
 collection (github.com/aibasel/downward-benchmarks; pass a checkout with --benchmarks).
 
 Per problem: status, plan cost, initial h and expansions of both planners. Each finished pair
-appends a line to OUT/runs.jsonl, so a rerun resumes; OUT/table.md is rewritten every time.
+appends a line to OUT/runs.jsonl, so a rerun resumes; OUT/table.md is rewritten every time from
+all the recorded runs of the chosen domains.
 
     git clone https://github.com/aibasel/downward-benchmarks runs/downward-benchmarks
     python benchmarks/ipc/run.py --benchmarks runs/downward-benchmarks --problems 2 --time-limit 30
@@ -93,18 +94,17 @@ def main() -> None:
     ap.add_argument("--time-limit", type=float, default=30.0, help="seconds per planner and problem")
     ap.add_argument("--domains", default=",".join(DOMAINS), help="comma-separated domain folders")
     ap.add_argument("--out", type=Path, default=REPO / "benchmarks" / "ipc" / "results")
-    ap.add_argument("--table-only", action="store_true", help="write the table of the runs done so far, run nothing")
+    ap.add_argument("--table-only", action="store_true",
+                    help="write the table of the runs recorded in OUT/runs.jsonl, run nothing (no checkout read)")
     opts = ap.parse_args()
     opts.out.mkdir(parents=True, exist_ok=True)
     runs = opts.out / "runs.jsonl"
     done = {(r["domain"], r["problem"]): r for r in map(json.loads, runs.read_text().splitlines())} \
         if runs.exists() else {}
-    rows = []
-    for domain in opts.domains.split(","):
+    domains = opts.domains.split(",")
+    for domain in [] if opts.table_only else domains:
         for dom_file, prob_file in problem_pairs(opts.benchmarks / domain, opts.problems):
             key = (domain, prob_file.stem)
-            if key not in done and opts.table_only:
-                continue
             if key not in done:
                 done[key] = {"domain": domain, "problem": prob_file.stem, "time_limit": opts.time_limit,
                              "fd": fast_downward(dom_file, prob_file, opts.time_limit),
@@ -112,7 +112,9 @@ def main() -> None:
                 with open(runs, "a") as f:
                     f.write(json.dumps(done[key]) + "\n")
                 print(json.dumps(done[key]), flush=True)
-            rows.append(done[key])
+    # the table holds every recorded run of the chosen domains (the checkout is not read for it)
+    rows = sorted((r for r in done.values() if r["domain"] in domains),
+                  key=lambda r: (domains.index(r["domain"]), r["problem"]))
     command = (f"python benchmarks/ipc/run.py --benchmarks {opts.benchmarks} --problems {opts.problems} "
                f"--time-limit {opts.time_limit:g}")
     write_table(rows, opts.out, command)
