@@ -1,5 +1,6 @@
 """Every shipped model in checkpoints/ loads with the code of this checkout (a format change that
-leaves a shipped folder behind fails here, not in a user's first command)."""
+leaves a shipped folder behind fails here, not in a user's first command), with the weights of
+its file, for the env its folder is named after."""
 import json
 from pathlib import Path
 
@@ -7,6 +8,7 @@ import pytest
 
 CHECKPOINTS = Path(__file__).resolve().parents[1] / "checkpoints"
 SHIPPED = sorted(p for p in CHECKPOINTS.iterdir() if (p / "config.json").exists())
+ENVS = ("pick-place", "blocks")  # folder names end in the env they were trained on (COD, OCCP)
 
 
 def test_the_shipped_folders_are_there():
@@ -14,18 +16,30 @@ def test_the_shipped_folders_are_there():
                                          "cod-pick-place", "occp-pick-place"}
 
 
-@pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
-def test_a_shipped_checkpoint_loads_with_this_code(folder):
-    pytest.importorskip("torch")
+def _load(folder: Path):
     family = json.loads((folder / "config.json").read_text())["format"].split("/")[0]
+    env = next((e for e in ENVS if folder.name.endswith(e)), None)
     if family == "strips-hgn":
         from planner.hgn.checkpoint import load_model
-        load_model(folder)
-    elif family == "cod":
+        return load_model(folder)
+    if family == "cod":
         from perception.cod.checkpoint import load_detector
-        load_detector(folder, json.loads((folder / "config.json").read_text())["env"])
-    elif family == "occp":
+        return load_detector(folder, env)
+    if family == "occp":
         from skills.policy.occp.checkpoint import load_policy
-        load_policy(folder, json.loads((folder / "config.json").read_text())["env"])
-    else:
-        pytest.fail(f"{folder}: no loader for format family {family!r}")
+        return load_policy(folder, env)
+    pytest.fail(f"{folder}: no loader for format family {family!r}")
+
+
+@pytest.mark.parametrize("folder", SHIPPED, ids=lambda p: p.name)
+def test_a_shipped_checkpoint_loads_with_its_weights_in_eval_mode(folder):
+    torch = pytest.importorskip("torch")
+    from safetensors.torch import load_file
+
+    model, _ = _load(folder)
+    assert not model.training
+    stored = load_file(str(folder / "model.safetensors"))
+    state = model.state_dict()
+    assert set(state) == set(stored)
+    for name, tensor in stored.items():  # equal up to the subnormals loading flushes to 0
+        assert torch.allclose(state[name].float(), tensor.float(), rtol=0, atol=1e-37), name
