@@ -22,18 +22,18 @@ GRID = np.round(np.arange(0.02, 0.51, 0.04), 2)
 
 def close_mass(model, steps, boxes: np.ndarray, idx: np.ndarray, per_batch: int = 64) -> np.ndarray:
     """The gripper's mixture mass above 0 for samples `idx`, each conditioned on the first
-    demonstration of its variation."""
+    demonstration of its variation (the trainer's batches: `train.batch_of`)."""
     from skills.policy import mixture
+    from skills.policy.occp.train import batch_of
 
+    first = {v: int(np.flatnonzero(steps.demo_variation == v)[0]) for v in set(steps.variation[idx])}
     out = []
     with torch.no_grad():
         for start in range(0, len(idx), per_batch):
-            i = idx[start:start + per_batch]
-            demo = [int(np.flatnonzero(steps.demo_variation == v)[0]) for v in steps.variation[i]]
-            clips = torch.from_numpy(steps.demos[demo]).float().div_(255).permute(0, 1, 4, 2, 3).contiguous()
-            images = torch.from_numpy(steps.images[i]).float().div_(255).permute(0, 3, 1, 2).contiguous()
-            params = model(images, model.backbone.demo_tokens(clips), torch.from_numpy(np.nan_to_num(boxes[i])),
-                           torch.from_numpy(steps.proprio[i]), torch.from_numpy(steps.placing[i]))
+            b = batch_of(steps, [(first[steps.variation[i]], np.array([i])) for i in idx[start:start + per_batch]],
+                         boxes)
+            tokens = model.backbone.demo_tokens(b["demos"]).repeat_interleave(b["per_demo"], dim=0)
+            params = model(b["images"], tokens, b["boxes"], b["proprio"], b["placing"])
             out.append(mixture.mass_above(params)[:, -1].numpy())
     return np.concatenate(out)
 
