@@ -288,6 +288,16 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *common, "--out", str(tmp_path / "q")]) == 0
     capsys.readouterr()
     assert json.loads((tmp_path / "q" / "config.json").read_text())["init_from"] == str(tmp_path / "p")
+    # a policy of the other env is a start too (transfer), and recorded as such
+    import shutil
+    shutil.copytree(tmp_path / "p", tmp_path / "pp")
+    pp_config = json.loads((tmp_path / "pp" / "config.json").read_text())
+    (tmp_path / "pp" / "config.json").write_text(json.dumps({**pp_config, "env": "pick-place"}))
+    common[-1] = str(tmp_path / "pp")
+    assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *common, "--out", str(tmp_path / "r")]) == 0
+    capsys.readouterr()
+    written = json.loads((tmp_path / "r" / "config.json").read_text())
+    assert (written["env"], written["init_from_env"]) == ("blocks", "pick-place")
     # the checkpoint as a skill policy: eval-skill's JSON
     assert main(["eval-skill", "--policy", str(tmp_path / "p"), "--env", "blocks", "--variations", "1",
                  "--episodes", "1", "--repeats", "1", "--json", "--video", str(tmp_path / "videos")]) == 0

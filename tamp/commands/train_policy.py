@@ -38,8 +38,9 @@ def add_parser(sub) -> None:
     p.add_argument("--render-workers", type=positive(int), default=1, metavar="N",
                    help="render the datasets not in --cache yet in N processes (one dataset each)")
     p.add_argument("--init-from", type=Path, default=None, metavar="DIR",
-                   help="start from this policy's weights (same --variant and --action-repeat), with a new "
-                        "schedule: to train on for more epochs or on more data")
+                   help="start from this policy's weights (same --variant and --action-repeat; trained on "
+                        "either env), with a new schedule: to train on for more epochs, on more data, or "
+                        "from the other env's policy")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
     add_verbose(p)
     p.set_defaults(run=run)
@@ -58,7 +59,7 @@ def run(args) -> int:
     start = None
     if args.init_from is not None:  # checked before any rendering
         from skills.policy.occp.checkpoint import load_policy
-        start, _ = load_policy(args.init_from, args.env)
+        start, start_config = load_policy(args.init_from)
         theirs = (start.config.variant, start.config.action_repeat)
         if theirs != (model_cfg.variant, model_cfg.action_repeat):
             raise UsageError(f"--init-from {args.init_from}: variant and action repeat {theirs}, not "
@@ -104,7 +105,8 @@ def run(args) -> int:
                          "grasp_samples_for_both_modules": len(steps) - rendered,
                          "agent_episodes": int(len(set(steps.episode))), "demonstrations": int(len(steps.demos)),
                          "variations": int(len(set(steps.variation)))},
-                **({"init_from": str(args.init_from)} if start is not None else {})}
+                **({"init_from": str(args.init_from), "init_from_env": start_config.get("env")}
+                   if start is not None else {})}
     summary = train(steps, boxes, model_cfg, cfg, args.out, metadata, resume=not args.no_resume, start=start)
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
