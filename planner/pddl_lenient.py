@@ -4,8 +4,8 @@ does not, each fix announced by one PlanningWarning (line numbers stay as writte
 - a type declared twice in `(:types ...)` (IPC storage: `area - object ... area crate - surface`)
   keeps its most specific parent (one other than `object`);
 - the root type `object` declared as a type (IPC tidybot) is dropped from the list;
-- a `total-cost` function without `:action-costs` among the requirements (IPC floortile) gets
-  the requirement.
+- a `total-cost` function without `:action-costs` among the requirements (IPC floortile), or an
+  equality atom `(= ...)` without `:equality` (IPC snake), gets the requirement.
 
 And, silently (valid PDDL that `pddl` 0.5 refuses): a parameter, constant or object typed
 `- object` is written untyped, which means the same (`root_type_untyped`, for problems too); an
@@ -26,7 +26,9 @@ ROOT_TYPE = "object"
 def lenient_domain(text: str, file: str) -> str:
     """`text` (lower-cased domain) with the fixes above applied."""
     text = _fix_types(text, file)
-    return _complete_actions(root_type_untyped(_add_action_costs(text, file)))
+    text = _add_requirement(text, file, ":action-costs", r"(?<![\w-])total-cost(?![\w-])", "the total-cost function")
+    text = _add_requirement(text, file, ":equality", r"\(\s*=(?=[\s(])", "an equality atom (= ...)")
+    return _complete_actions(root_type_untyped(text))
 
 
 def _complete_actions(text: str) -> str:
@@ -111,13 +113,15 @@ def _fix_types(text: str, file: str) -> str:
     return text[:span[0]] + rebuilt + text[span[1]:]
 
 
-def _add_action_costs(text: str, file: str) -> str:
-    if not re.search(r"(?<![\w-])total-cost(?![\w-])", strip_comments(text)) or ":action-costs" in text:
+def _add_requirement(text: str, file: str, requirement: str, used: str, what: str) -> str:
+    """`text` with `requirement` declared, and a warning, where the construct matching `used` occurs
+    without it."""
+    if not re.search(used, strip_comments(text)) or requirement in text:
         return text
     span = _section(strip_comments(text), ":requirements")
-    warnings.warn(PlanningWarning(f"{file}: the total-cost function is used without :action-costs among the "
-                                  "requirements; assuming it"))
+    warnings.warn(PlanningWarning(f"{file}: {what} is used without {requirement} among the requirements; "
+                                  "assuming it"))
     if span is None:  # no requirements section: add one after the domain's name
         m = re.search(r"\(\s*domain\s+[^\s()]+\s*\)", text)
-        return text[:m.end()] + " (:requirements :action-costs)" + text[m.end():] if m else text
-    return text[:span[1] - 1] + " :action-costs" + text[span[1] - 1:]
+        return text[:m.end()] + f" (:requirements {requirement})" + text[m.end():] if m else text
+    return text[:span[1] - 1] + f" {requirement}" + text[span[1] - 1:]

@@ -104,6 +104,17 @@ def test_undeclared_feature_and_missing_file_and_domain_mismatch(tmp_path):
         load_task(_write(tmp_path, "d3.pddl", DOMAIN_OK), other)
 
 
+def test_equality_used_without_its_requirement_is_assumed_with_a_warning(tmp_path):
+    """As Fast Downward does (IPC snake uses (= ...) and declares only :strips)."""
+    from planner.errors import PlanningWarning
+    dom = _write(tmp_path, "d.pddl", DOMAIN_OK.replace("(p ?x) :effect", "(and (p ?x) (not (= ?x o))) :effect")
+                 .replace("(:predicates", "(:constants o) (:predicates"))
+    prob = _write(tmp_path, "p.pddl", "(define (problem t) (:domain d) (:objects k) (:init (p k) (p o)) (:goal (q k)))")
+    with pytest.warns(PlanningWarning, match="an equality atom .* without :equality among the requirements"):
+        task = load_task(dom, prob)
+    assert task.op_names == ("(a k)",)  # (a o) is ruled out by the inequality
+
+
 def test_unreachable_goal_is_kept_as_a_fact(tmp_path):
     dom = _write(tmp_path, "d.pddl", DOMAIN_OK)
     prob = _write(tmp_path, "p.pddl", PROBLEM_OK.replace("(:init (p o))", "(:init)"))
