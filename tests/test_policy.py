@@ -495,18 +495,21 @@ def test_standardising_the_inputs_keeps_the_outputs_and_centres_the_first_layer(
         torch.testing.assert_close(module.extra_mean[:4], 2 * b["boxes"][:, 0].mean(0))
 
 
-def test_the_reaching_close_is_drawn_from_the_mass_and_the_placing_gripper_thresholded():
+def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
     from skills.policy.learned import LearnedPolicy
     from skills.policy.occp.config import PolicyConfig
     from skills.policy.occp.enable import EnableSignal
 
     policy = object.__new__(LearnedPolicy)  # the decision alone: no checkpoint needed
-    policy.c, policy.enable = PolicyConfig(variant="mosaic-cod-p"), EnableSignal()
+    policy.c, policy.enable, policy.released = PolicyConfig(variant="mosaic-cod-p"), EnableSignal(), 0
     policy.rng = np.random.default_rng(0)
     draws = [policy._closes(0.2) for _ in range(2000)]
     assert abs(np.mean(draws) - 0.2) < 0.03  # reaching: a close with probability 0.2 per policy step
     assert not any(policy._closes(0.0) for _ in range(100)) and all(policy._closes(1.0) for _ in range(100))
-    policy.enable.update([0, 0, 0, 0, 0, 0, 1])  # placing from now on: more than half the mass
-    assert [policy._closes(m) for m in (0.2, 0.49, 0.51, 0.9)] == [False, False, True, True]
+    policy.enable.update([0, 0, 0, 0, 0, 0, 1])  # placing from now on: an open with probability 1 - mass
+    draws = [policy._closes(0.7) for _ in range(2000)]
+    assert abs(np.mean(draws) - 0.7) < 0.03 and all(policy._closes(1.0) for _ in range(100))
+    policy.released = 1  # once open, it stays open, whatever the mass
+    assert not any(policy._closes(1.0) for _ in range(100))
     policy.c, policy.enable = PolicyConfig(variant="mosaic-ctod"), EnableSignal()  # one module: thresholded
     assert [policy._closes(m) for m in (0.2, 0.49, 0.51)] == [False, False, True]

@@ -6,10 +6,11 @@ maker (the scripted Panda on a fresh scene) and embedded once, for the policy an
 detector. Per policy step (every `action_repeat` control steps, the camera is rendered only
 then): the front image, proprioception and the boxes the variant sees (the detector's top
 target and place boxes, or the ground truth for -gt-bb) give the mixture; the arm's action is
-the mixture's mode, the gripper's is close (+1) or open (-1) by `_closes` (the reaching module's
-close drawn from the mixture's mass above 0, else more than half that mass), repeated until the
-next policy step; the enable signal picks the module. The skill is
-done once the placing module has opened the gripper again for `RELEASE_STEPS` policy steps.
+the mixture's mode, the gripper's is close (+1) or open (-1) by `_closes` (for mosaic-cod both
+one-time events, the grasp and the release, drawn from the mixture's mass above 0, the release
+then latched; for the one-module variants more than half that mass), repeated until the next
+policy step; the enable signal picks the module. The skill is done once the placing module has
+held the gripper open for `RELEASE_STEPS` policy steps.
 The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
 where training ran) unless one is given. With `frames` set to a list, every policy step appends
 the image it saw (scaled to `VIDEO_SIZE`) with the boxes it was fed and the active module drawn;
@@ -103,13 +104,18 @@ class LearnedPolicy:
         return action
 
     def _closes(self, mass_above: float) -> bool:
-        """The gripper command from the mixture's mass on closing. While reaching (mosaic-cod), the
-        close is drawn from that mass: it is a one-time event (control then passes to the placing
-        module), and the reaching module's mass where the expert would close stays below one half
-        when the arm waits a centimetre off the expert's grasp point (benchmarks/skills/README.md);
-        drawn at every policy step, it closes within a few steps there and seldom on the way. Else
-        the gripper closes where more than half the mass is above 0."""
-        if self.c.base == "mosaic-cod" and not self.enable.placing and CLOSE_RULE == "sample":
+        """The gripper command from the mixture's mass on closing. For mosaic-cod the grasp and the
+        release are one-time events (the enable signal then hands over for good; the skill then
+        ends), and each module puts less than half its mass on its event where the expert would
+        act when the arm is a centimetre off the expert's path (the reaching module's close mass
+        0.12-0.21 at the object, the placing module's open mass 0.2-0.3 over the bin:
+        benchmarks/skills/README.md). So both are drawn from the mass at every policy step: the
+        event comes within a few steps there and seldom on the way; once the placing module has
+        opened, the gripper stays open. Else the gripper closes where more than half the mass is
+        above 0."""
+        if self.c.base == "mosaic-cod" and CLOSE_RULE == "sample":
+            if self.enable.placing and self.released:  # the release is latched: the skill is ending
+                return False
             return bool(self.rng.random() < mass_above)
         return mass_above > 0.5
 
