@@ -27,7 +27,8 @@ def lenient_domain(text: str, file: str) -> str:
     """`text` (lower-cased domain) with the fixes above applied."""
     text = _fix_types(text, file)
     text = _add_requirement(text, file, ":action-costs", r"(?<![\w-])total-cost(?![\w-])", "the total-cost function")
-    text = _add_requirement(text, file, ":equality", r"\(\s*=(?=[\s(])", "an equality atom (= ...)")
+    # an equality atom's first argument is a term, a numeric comparison's a function: (= (f ?x) 0)
+    text = _add_requirement(text, file, ":equality", r"\(\s*=\s+[?\w]", "an equality atom (= ...)")
     return _complete_actions(root_type_untyped(text))
 
 
@@ -113,15 +114,24 @@ def _fix_types(text: str, file: str) -> str:
     return text[:span[0]] + rebuilt + text[span[1]:]
 
 
+BUNDLED_IN = {":equality": {":adl"}}  # requirements declared by a bundle
+
+
 def _add_requirement(text: str, file: str, requirement: str, used: str, what: str) -> str:
     """`text` with `requirement` declared, and a warning, where the construct matching `used` occurs
-    without it."""
-    if not re.search(used, strip_comments(text)) or requirement in text:
+    (outside comments) and no declared requirement covers it."""
+    bare = strip_comments(text)
+    span = _section(bare, ":requirements")
+    declared = set(bare[span[0]:span[1]].replace("(", " ").replace(")", " ").split()) if span else set()
+    if not re.search(used, bare) or declared & ({requirement} | BUNDLED_IN.get(requirement, set())):
         return text
-    span = _section(strip_comments(text), ":requirements")
-    warnings.warn(PlanningWarning(f"{file}: {what} is used without {requirement} among the requirements; "
-                                  "assuming it"))
     if span is None:  # no requirements section: add one after the domain's name
         m = re.search(r"\(\s*domain\s+[^\s()]+\s*\)", text)
-        return text[:m.end()] + f" (:requirements {requirement})" + text[m.end():] if m else text
-    return text[:span[1] - 1] + f" {requirement}" + text[span[1] - 1:]
+        if m is None:
+            return text  # no domain header: left to the parser's error
+        text = text[:m.end()] + f" (:requirements {requirement})" + text[m.end():]
+    else:
+        text = text[:span[1] - 1] + f" {requirement}" + text[span[1] - 1:]
+    warnings.warn(PlanningWarning(f"{file}: {what} is used without {requirement} among the requirements; "
+                                  "assuming it"))
+    return text

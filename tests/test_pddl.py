@@ -113,6 +113,21 @@ def test_equality_used_without_its_requirement_is_assumed_with_a_warning(tmp_pat
     with pytest.warns(PlanningWarning, match="an equality atom .* without :equality among the requirements"):
         task = load_task(dom, prob)
     assert task.op_names == ("(a k)",)  # (a o) is ruled out by the inequality
+    import warnings
+    for declared in (":strips :equality", ":adl"):
+        text = dom.read_text().replace(":strips", declared)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error")  # declared (or bundled in :adl): no warning
+            assert load_task(_write(tmp_path, "d2.pddl", text), prob).op_names == ("(a k)",)
+    commented = _write(tmp_path, "d3.pddl", dom.read_text().replace(":strips", ":strips ; :equality\n"))
+    with pytest.warns(PlanningWarning, match="without :equality"):  # a comment declares nothing
+        assert load_task(commented, prob).op_names == ("(a k)",)
+    from planner.pddl_lenient import lenient_domain
+    numeric = "(define (domain n) (:requirements :numeric-fluents) (:functions (f ?x)) (:action a :parameters (?x) " \
+              ":precondition (= (f ?x) 0) :effect (and)))"
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a numeric comparison is no equality atom
+        assert ":equality" not in lenient_domain(numeric, "n.pddl")
 
 
 def test_unreachable_goal_is_kept_as_a_fact(tmp_path):

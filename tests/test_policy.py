@@ -511,5 +511,5 @@ def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
     assert abs(np.mean(draws) - 0.7) < 0.03 and all(policy._closes(1.0) for _ in range(100))
     policy.released = 1  # once open, it stays open, whatever the mass
     assert not any(policy._closes(1.0) for _ in range(100))
-    policy.c, policy.enable = PolicyConfig(variant="mosaic-ctod"), EnableSignal()  # one module: thresholded
+    policy.c = PolicyConfig(variant="mosaic-ctod")  # one module: thresholded, never latched
     assert [policy._closes(m) for m in (0.2, 0.49, 0.51)] == [False, False, True]

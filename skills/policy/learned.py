@@ -108,8 +108,8 @@ class LearnedPolicy:
         release are one-time events (the enable signal then hands over for good; the skill then
         ends), and each module puts less than half its mass on its event where the expert would
         act when the arm is a centimetre off the expert's path (the reaching module's close mass
-        0.12-0.21 at the object, the placing module's open mass 0.2-0.3 over the bin:
-        benchmarks/skills/README.md). So both are drawn from the mass at every policy step: the
+        0.12-0.21 at the object; the placing module's mass on "closed" stayed above 0.7 over the
+        bin, so it never opened: benchmarks/skills/README.md). So both are drawn from the mass at every policy step: the
         event comes within a few steps there and seldom on the way; once the placing module has
         opened, the gripper stays open. Else the gripper closes where more than half the mass is
         above 0."""

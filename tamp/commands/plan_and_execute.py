@@ -26,7 +26,7 @@ def add_parser(sub) -> None:
     add_plugin_arguments(p)
     p.add_argument("--skills", choices=list(POLICIES), default="scripted", help="the policy that runs each skill")
     p.add_argument("--skills-model", type=Path, default=None, metavar="DIR",
-                   help="checkpoint of a learned policy (default: checkpoints/occp-blocks, not shipped yet)")
+                   help="checkpoint of a learned policy (default: checkpoints/occp-blocks)")
     p.add_argument("--seed", type=int, default=0, help="seed of the simulation")
     p.add_argument("--plan-only", action="store_true", help="print the plan and its skills, do not simulate")
     p.add_argument("--video", type=Path, default=None,
