@@ -34,7 +34,6 @@ DEFAULT_MODEL = Path("checkpoints/occp-blocks")
 RELEASE_STEPS = 3
 REACHING_PHASE, PLACING_PHASE = 0, 4  # indices into skills.scripted.PHASES: approach, move
 VIDEO_SIZE = 256
-CLOSE_RULE = "sample"  # or "threshold": see LearnedPolicy._closes
 
 
 class LearnedPolicy:
@@ -109,12 +108,12 @@ class LearnedPolicy:
         ends), and each module puts less than half its mass on its event where the expert would
         act when the arm is a centimetre off the expert's path (the reaching module's close mass
         0.12-0.21 at the object; the placing module's mass on "closed" stayed above 0.7 over the
-        bin, so it never opened: benchmarks/skills/README.md). So both are drawn from the mass at every policy step: the
-        event comes within a few steps there and seldom on the way; once the placing module has
-        opened, the gripper stays open. Else the gripper closes where more than half the mass is
-        above 0."""
-        if self.c.base == "mosaic-cod" and CLOSE_RULE == "sample":
-            if self.enable.placing and self.released:  # the release is latched: the skill is ending
+        bin, so it never opened: benchmarks/skills/README.md). So both are drawn from the mass at
+        every policy step: the event comes within a few steps there and seldom on the way; once
+        the placing module has opened (`released` counts only its steps), the gripper stays open.
+        Else the gripper closes where more than half the mass is above 0."""
+        if self.c.base == "mosaic-cod":
+            if self.released:  # the release is latched: the skill is ending
                 return False
             return bool(self.rng.random() < mass_above)
         return mass_above > 0.5
