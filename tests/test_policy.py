@@ -6,6 +6,7 @@ import pytest
 import torch
 
 from skills.policy import mixture
+from skills.policy.occp.feeds import batch_of
 
 
 def params(logits, means, log_scales):
@@ -225,7 +226,7 @@ def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_pa
     assert summary["epochs"] == 2 and len(summary["history"]) == 2
     net, config = load_policy(tmp_path / "straight", "blocks")
     again, _ = load_policy(tmp_path / "straight", "blocks")
-    batch = policy_train.batch_of(steps, [(0, [0, 1])], steps.boxes)
+    batch = batch_of(steps, [(0, [0, 1])], steps.boxes)
     tokens = net.backbone.demo_tokens(batch["demos"]).repeat(2, 1, 1)
     with torch.no_grad():
         args = (batch["images"], tokens, batch["boxes"], batch["proprio"], batch["placing"])
@@ -235,11 +236,86 @@ def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_pa
         load_policy(tmp_path / "straight", "pick-place")
 
 
+def test_training_only_the_placing_module_leaves_the_rest_as_it_was_and_resumes(tmp_path, monkeypatch):
+    """`modules=["place"]`: the backbone and the reaching module keep their weights bit for bit, the
+    placing module's training loss falls, and a run killed after epoch 1 ends as a straight run."""
+    import skills.policy.occp.train as policy_train
+    from safetensors.torch import load_file
+    from skills.policy.occp.checkpoint import load_policy
+    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
+    from skills.policy.occp.model import PolicyNet
+
+    steps = synthetic_steps()
+    torch.manual_seed(0)
+    start = PolicyNet(PolicyConfig(variant="mosaic-cod", **TINY_POLICY))
+    cfg = PolicyTrainConfig(epochs=6, demos_per_batch=2, steps_per_demo=4, lr=3e-3, warmup_steps=1,
+                            val_fraction=0.25, seed=1, modules=["place"])
+    with pytest.raises(ValueError, match="needs a trained policy"):
+        policy_train.train(steps, steps.boxes, start.config, cfg, tmp_path / "x", {}, progress=False)
+    summary = policy_train.train(steps, steps.boxes, start.config, cfg, tmp_path / "straight", {"env": "blocks"},
+                                 progress=False, start=start)
+    net, config = load_policy(tmp_path / "straight", "blocks")
+    before, after = start.state_dict(), net.state_dict()
+    changed = {k for k in before if not torch.equal(before[k], after[k])}
+    assert changed and all(k.startswith("control.place.") for k in changed)
+    assert "control.place.net.0.weight" in changed
+    losses = [h["train_loss"] for h in summary["history"]]
+    assert losses[-1] < losses[0]
+    assert config["training"]["modules"] == ["place"]
+    real_save = policy_train.save_training_state
+
+    def save_then_die(*args):
+        real_save(*args)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(policy_train, "save_training_state", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        policy_train.train(steps, steps.boxes, start.config, cfg, tmp_path / "resumed", {"env": "blocks"},
+                           progress=False, start=start)
+    epochs_run = []
+    monkeypatch.setattr(policy_train, "save_training_state",
+                        lambda *args: (epochs_run.append(args[-1]["epoch"]), real_save(*args)))
+    policy_train.train(steps, steps.boxes, start.config, cfg, tmp_path / "resumed", {"env": "blocks"},
+                       progress=False, start=start)
+    assert epochs_run == [2, 3, 4, 5, 6]
+    a = load_file(str(tmp_path / "resumed" / ".train-state" / "state.safetensors"))
+    b = load_file(str(tmp_path / "straight" / ".train-state" / "state.safetensors"))
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+
+
+def test_the_embedding_feed_scores_what_the_frame_feed_scores_and_refits_a_one_module_policy(tmp_path):
+    """The validation loss on cached control embeddings equals the whole network's on the frames
+    (the same demonstrations), and `mosaic`'s one module refits alone."""
+    import skills.policy.occp.train as policy_train
+    from skills.demo_groups import split_episodes
+    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
+    from skills.policy.occp.feeds import EmbeddingFeed, FrameFeed
+    from skills.policy.occp.model import PolicyNet
+
+    steps = synthetic_steps()
+    torch.manual_seed(0)
+    net = PolicyNet(PolicyConfig(variant="mosaic-cod", **TINY_POLICY))
+    cfg = PolicyTrainConfig(demos_per_batch=2, steps_per_demo=4, val_fraction=0.25, seed=1, modules=["place"])
+    train_idx, val_idx = split_episodes(steps, cfg)
+    frames = FrameFeed(net, steps, steps.boxes, cfg, train_idx, val_idx).val_loss()
+    embedded = EmbeddingFeed(net, steps, steps.boxes, cfg, train_idx, val_idx, progress=False).val_loss()
+    assert embedded == pytest.approx(frames, rel=1e-5)
+    mosaic = PolicyNet(PolicyConfig(variant="mosaic", **TINY_POLICY))
+    cfg = PolicyTrainConfig(epochs=1, demos_per_batch=2, steps_per_demo=4, warmup_steps=1, seed=1, modules=["control"])
+    policy_train.train(steps, steps.boxes, mosaic.config, cfg, tmp_path / "m", {"env": "blocks"}, progress=False,
+                       start=mosaic)
+    from skills.policy.occp.checkpoint import load_policy
+    after = load_policy(tmp_path / "m", "blocks")[0].state_dict()
+    changed = {k for k, v in mosaic.state_dict().items() if not torch.equal(v, after[k])}
+    assert changed and all(k.startswith("control.control.") for k in changed)
+
+
 @pytest.mark.parametrize("argv, code, message", [
     (["--variant", "mosaic-cod"], 2, "is fed the detector's boxes: give --cod DIR"),
     (["--variant", "mosaic-cod", "--cod", "{tmp}/none"], 35, "checkpoint folder not found"),
     (["--variant", "mosaic-cod-gt-bb", "--env", "pick-place"], 36, "a blocks dataset, not pick-place"),
     (["--variant", "mosaic-cod-gt-bb", "--cod", "{tmp}/none"], 2, "sees no detector boxes: --cod is for the others"),
+    (["--variant", "mosaic-cod-gt-bb", "--modules", "place"], 2, "--modules trains some modules of a trained policy"),
 ])
 def test_train_policy_bad_input_is_one_line_before_any_rendering(tmp_path, capsys, argv, code, message):
     from tamp.cli import main
@@ -288,6 +364,16 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *common, "--out", str(tmp_path / "q")]) == 0
     capsys.readouterr()
     assert json.loads((tmp_path / "q" / "config.json").read_text())["init_from"] == str(tmp_path / "p")
+    assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *common, "--modules", "place,grip",
+                 "--out", str(tmp_path / "q2")]) == 2
+    assert "--modules: grip is not a control module of mosaic-cod-gt-bb (reach, place)" in capsys.readouterr().err
+    assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *common, "--modules", "place",
+                 "--out", str(tmp_path / "q2")]) == 0
+    capsys.readouterr()
+    assert json.loads((tmp_path / "q2" / "config.json").read_text())["training"]["modules"] == ["place"]
+    p_net, q2_net = load_policy(tmp_path / "p", "blocks")[0], load_policy(tmp_path / "q2", "blocks")[0]
+    assert all(torch.equal(v, q2_net.state_dict()[k]) for k, v in p_net.state_dict().items()
+               if not k.startswith("control.place."))
     # a policy of the other env is a start too (transfer), and recorded as such
     import shutil
     shutil.copytree(tmp_path / "p", tmp_path / "pp")

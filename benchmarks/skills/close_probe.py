@@ -22,9 +22,9 @@ GRID = np.round(np.arange(0.02, 0.51, 0.04), 2)
 
 def close_mass(model, steps, boxes: np.ndarray, idx: np.ndarray, per_batch: int = 64) -> np.ndarray:
     """The gripper's mixture mass above 0 for samples `idx`, each conditioned on the first
-    demonstration of its variation (the trainer's batches: `train.batch_of`)."""
+    demonstration of its variation (the trainer's batches: `feeds.batch_of`)."""
     from skills.policy import mixture
-    from skills.policy.occp.train import batch_of
+    from skills.policy.occp.feeds import batch_of
 
     first = {v: int(np.flatnonzero(steps.demo_variation == v)[0]) for v in set(steps.variation[idx])}
     out = []
@@ -32,8 +32,7 @@ def close_mass(model, steps, boxes: np.ndarray, idx: np.ndarray, per_batch: int 
         for start in range(0, len(idx), per_batch):
             b = batch_of(steps, [(first[steps.variation[i]], np.array([i])) for i in idx[start:start + per_batch]],
                          boxes)
-            tokens = model.backbone.demo_tokens(b["demos"]).repeat_interleave(b["per_demo"], dim=0)
-            params = model(b["images"], tokens, b["boxes"], b["proprio"], b["placing"])
+            params = model.control_params(model.embed(b), b["boxes"], b["proprio"], b["placing"])
             out.append(mixture.mass_above(params)[:, -1].numpy())
     return np.concatenate(out)
 

@@ -41,6 +41,11 @@ def add_parser(sub) -> None:
                    help="start from this policy's weights (same --variant and --action-repeat; trained on "
                         "either env), with a new schedule: to train on for more epochs, on more data, or "
                         "from the other env's policy")
+    p.add_argument("--modules", default="", metavar="NAMES",
+                   help="train only these control modules of the --init-from policy (comma-separated: reach, "
+                        "place for mosaic-cod, control for the others), its backbone and other modules frozen: "
+                        "their control embeddings are computed once, so an epoch takes seconds (default: the "
+                        "whole network)")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
     add_verbose(p)
     p.set_defaults(run=run)
@@ -65,6 +70,12 @@ def run(args) -> int:
             raise UsageError(f"--init-from {args.init_from}: variant and action repeat {theirs}, not "
                              f"{(model_cfg.variant, model_cfg.action_repeat)}")
         model_cfg = start.config
+    modules = list(dict.fromkeys(m for m in args.modules.split(",") if m))
+    if modules and start is None:
+        raise UsageError("--modules trains some modules of a trained policy: give --init-from DIR")
+    if set(modules) - set(model_cfg.modules):
+        raise UsageError(f"--modules: {sorted(set(modules) - set(model_cfg.modules))[0]} is not a control module "
+                         f"of {model_cfg.variant} ({', '.join(model_cfg.modules)})")
     needs_detector = model_cfg.base != "mosaic" and not model_cfg.gt_boxes
     if needs_detector and args.cod is None:
         raise UsageError(f"--variant {args.variant} is fed the detector's boxes: give --cod DIR")
@@ -99,7 +110,7 @@ def run(args) -> int:
     print(f"{rendered} samples of {len(set(steps.episode))} episodes ({len(steps) - rendered} grasp-phase samples "
           f"also for the reaching module), {len(steps.demos)} demonstrations, {len(set(steps.variation))} variations")
     cfg = PolicyTrainConfig(epochs=args.epochs, lr=args.lr, demos_per_batch=args.batch_demos,
-                            holdout_variations=holdout, seed=args.seed)
+                            holdout_variations=holdout, seed=args.seed, modules=modules)
     metadata = {"env": args.env, "code_version": __version__, "cod": str(args.cod) if detector is not None else None,
                 "data": {"datasets": [str(p) for p in args.data], "samples": rendered,
                          "grasp_samples_for_both_modules": len(steps) - rendered,

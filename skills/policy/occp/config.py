@@ -78,7 +78,10 @@ class PolicyTrainConfig:
     """Behaviour-cloning settings (`skills.policy.occp.train`). A batch is `demos_per_batch`
     demonstrations with `steps_per_demo` samples each. The learning rate and batch were chosen on
     the pick-place data: with 5e-4 and 32 samples a batch, the mixture's NLL fell so slowly that
-    after 3 epochs the policy's action barely depended on its inputs (benchmarks/skills/README.md)."""
+    after 3 epochs the policy's action barely depended on its inputs (benchmarks/skills/README.md).
+    With `modules` (e.g. ["place"]) only those control modules of a trained policy are trained, on
+    control embeddings of its frozen backbone computed once (`skills.policy.occp.feeds.EmbeddingFeed`);
+    a batch is then `demos_per_batch * steps_per_demo` samples."""
 
     epochs: int = 10
     demos_per_batch: int = 8
@@ -90,3 +93,5 @@ class PolicyTrainConfig:
     val_fraction: float = 0.1
     holdout_variations: list[str] = field(default_factory=list)
     seed: int = 0
+    modules: list[str] = field(default_factory=list)  # train only these control modules (backbone frozen)
+    demos_per_sample: int = 2  # with `modules`: demonstrations each sample's control embedding is made with

@@ -121,7 +121,10 @@ class PolicyNet(nn.Module):
                                       for name in config.modules})
 
     def forward(self, images, demo_tokens, boxes=None, proprio=None, placing=None) -> torch.Tensor:
-        z = self.backbone(images, demo_tokens)
+        return self.control_params(self.backbone(images, demo_tokens), boxes, proprio, placing)
+
+    def control_params(self, z, boxes=None, proprio=None, placing=None) -> torch.Tensor:
+        """The mixture parameters from control embeddings z (B, E): what `forward` gives after the backbone."""
         out = {name: self.control[name](z, *extra) for name, extra in self._extras(boxes, proprio).items()}
         if "control" in out:
             return out["control"]
@@ -147,8 +150,13 @@ class PolicyNet(nn.Module):
                 std = x.std(0) if len(x) > 1 else torch.ones(x.shape[1])
                 self.control[name].standardise(x.mean(0), std.clamp_min(MIN_STD), keep_outputs)
 
+    def embed(self, batch: dict) -> torch.Tensor:
+        """The control embeddings z (B, E) of a training batch (`feeds.batch_of`), each
+        demonstration's tokens computed once for its samples."""
+        tokens = self.backbone.demo_tokens(batch["demos"]).repeat_interleave(batch["per_demo"], dim=0)
+        return self.backbone(batch["images"], tokens)
+
     def loss(self, batch: dict) -> torch.Tensor:
         """Behaviour cloning (eq. 3.6): the negative log-likelihood of the expert's actions."""
-        tokens = self.backbone.demo_tokens(batch["demos"]).repeat_interleave(batch["per_demo"], dim=0)
-        params = self(batch["images"], tokens, batch.get("boxes"), batch.get("proprio"), batch.get("placing"))
+        params = self.control_params(self.embed(batch), batch.get("boxes"), batch.get("proprio"), batch.get("placing"))
         return mixture.nll(params, batch["actions"], self.config.bins)
