@@ -4,12 +4,12 @@ the parameters to optimise, the batches of an epoch, a batch's loss and the vali
 - `FrameFeed`: the whole network on the rendered frames. A batch is `demos_per_batch`
   demonstrations with `steps_per_demo` samples each, each demonstration's tokens computed once.
 - `EmbeddingFeed`: only some control modules (`PolicyTrainConfig.modules`), the backbone and
-  the other modules frozen. The control embedding z of every sample is computed once, before the
-  first epoch, with `demos_per_sample` random demonstrations of its variation (validation
-  samples with one), so an epoch costs a pass of the control modules' MLPs only (a second or two
+  the other modules frozen. The control embedding z of every sample is computed once, before
+  the first epoch's clock starts, with `demos_per_sample` random demonstrations of its
+  variation (validation samples with one), so an epoch costs a pass of the control modules' MLPs only (a second or two
   against about 3 minutes of a whole-network epoch on the pick-place data on this CPU): many
-  epochs of the small modules fit where one of the network would. This is how a trained policy's placing module was refitted to use its
-  place box (benchmarks/skills/README.md).
+  epochs of the small modules fit where one of the network would. This is how the pick-place
+  policy's placing module was refitted to stop over the right bin (benchmarks/skills/README.md).
 
 Both are deterministic for the configuration's seed.
 """
@@ -101,7 +101,8 @@ class EmbeddingFeed:
             for i in tqdm(range(0, len(groups), per), desc="control embeddings (backbone frozen)", unit="batch",
                           disable=not self.progress or not groups):
                 b = batch_of(self.steps, groups[i:i + per], self.boxes)
-                parts.append({"z": self.model.embed(b), **{k: b[k] for k in ("boxes", "proprio", "placing", "actions")}})
+                parts.append({"z": self.model.embed(b),
+                              **{k: b[k] for k in ("boxes", "proprio", "placing", "actions")}})
         return {k: torch.cat([p[k] for p in parts]) for k in parts[0]} if parts else {}
 
     def parameters(self):
