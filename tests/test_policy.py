@@ -374,6 +374,23 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     p_net, q2_net = load_policy(tmp_path / "p", "blocks")[0], load_policy(tmp_path / "q2", "blocks")[0]
     assert all(torch.equal(v, q2_net.state_dict()[k]) for k, v in p_net.state_dict().items()
                if not k.startswith("control.place."))
+    # a policy fed the detector's boxes refits into its -gt-bb variant (the same weights, other boxes)
+    from skills.policy.occp.checkpoint import save_policy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+    save_policy(PolicyNet(PolicyConfig(variant="mosaic-cod", action_repeat=8)), tmp_path / "det", {"env": "blocks"})
+    common[-1] = str(tmp_path / "det")
+    assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *common, "--out", str(tmp_path / "q3")]) == 2
+    assert "with --modules, a variant fed the other boxes" in capsys.readouterr().err
+    assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *common, "--modules", "place",
+                 "--out", str(tmp_path / "q3")]) == 0
+    capsys.readouterr()
+    q3_net, q3_config = load_policy(tmp_path / "q3", "blocks")
+    assert q3_config["model"]["variant"] == "mosaic-cod-gt-bb" and q3_config["cod"] is None
+    det_net = load_policy(tmp_path / "det", "blocks")[0]
+    assert all(torch.equal(v, q3_net.state_dict()[k]) for k, v in det_net.state_dict().items()
+               if not k.startswith("control.place."))
+    common[-1] = str(tmp_path / "p")
     # a policy of the other env is a start too (transfer), and recorded as such
     import shutil
     shutil.copytree(tmp_path / "p", tmp_path / "pp")

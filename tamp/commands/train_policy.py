@@ -66,9 +66,12 @@ def run(args) -> int:
         from skills.policy.occp.checkpoint import load_policy
         start, start_config = load_policy(args.init_from)
         theirs = (start.config.variant, start.config.action_repeat)
-        if theirs != (model_cfg.variant, model_cfg.action_repeat):
+        if args.modules and _boxes_differ_only(start.config, model_cfg):
+            start = _fed_other_boxes(start, model_cfg.variant)
+        elif theirs != (model_cfg.variant, model_cfg.action_repeat):
             raise UsageError(f"--init-from {args.init_from}: variant and action repeat {theirs}, not "
-                             f"{(model_cfg.variant, model_cfg.action_repeat)}")
+                             f"{(model_cfg.variant, model_cfg.action_repeat)} (with --modules, a variant "
+                             "fed the other boxes, -gt-bb or the detector's, is a start too)")
         model_cfg = start.config
     modules = list(dict.fromkeys(m for m in args.modules.split(",") if m))
     if modules and start is None:
@@ -122,3 +125,20 @@ def run(args) -> int:
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
     return SUCCESS
+
+
+def _boxes_differ_only(theirs, ours) -> bool:
+    """Whether a start's variant and `ours` differ in the boxes fed (-gt-bb or the detector's) alone."""
+    same = lambda c: (c.base, c.proprio, c.action_repeat)
+    return theirs.gt_boxes != ours.gt_boxes and same(theirs) == same(ours)
+
+
+def _fed_other_boxes(start, variant: str):
+    """`start`'s weights in the network of `variant` (the same shapes: only the boxes fed differ)."""
+    from dataclasses import replace
+
+    from skills.policy.occp.model import PolicyNet
+
+    net = PolicyNet(replace(start.config, variant=variant))
+    net.load_state_dict(start.state_dict())
+    return net.eval()
