@@ -63,11 +63,11 @@ def run(args) -> int:
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat)
     start = None
     if args.init_from is not None:  # checked before any rendering
-        from skills.policy.occp.checkpoint import load_policy
+        from skills.policy.occp.checkpoint import boxes_differ_only, fed_other_boxes, load_policy
         start, start_config = load_policy(args.init_from)
         theirs = (start.config.variant, start.config.action_repeat)
-        if args.modules and _boxes_differ_only(start.config, model_cfg):
-            start = _fed_other_boxes(start, model_cfg.variant)
+        if args.modules and boxes_differ_only(start.config, model_cfg):
+            start = fed_other_boxes(start, model_cfg.variant)
         elif theirs != (model_cfg.variant, model_cfg.action_repeat):
             raise UsageError(f"--init-from {args.init_from}: variant and action repeat {theirs}, not "
                              f"{(model_cfg.variant, model_cfg.action_repeat)} (with --modules, a variant "
@@ -126,19 +126,3 @@ def run(args) -> int:
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
     return SUCCESS
 
-
-def _boxes_differ_only(theirs, ours) -> bool:
-    """Whether a start's variant and `ours` differ in the boxes fed (-gt-bb or the detector's) alone."""
-    same = lambda c: (c.base, c.proprio, c.action_repeat)
-    return theirs.gt_boxes != ours.gt_boxes and same(theirs) == same(ours)
-
-
-def _fed_other_boxes(start, variant: str):
-    """`start`'s weights in the network of `variant` (the same shapes: only the boxes fed differ)."""
-    from dataclasses import replace
-
-    from skills.policy.occp.model import PolicyNet
-
-    net = PolicyNet(replace(start.config, variant=variant))
-    net.load_state_dict(start.state_dict())
-    return net.eval()

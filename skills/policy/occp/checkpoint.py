@@ -31,3 +31,20 @@ def load_policy(path: str | Path, env: str | None = None):
     except (KeyError, TypeError, ValueError) as e:
         raise CheckpointError(f"bad model section in config.json: {e}", str(Path(path) / "config.json"))
     return load_weights(model, path), config
+
+
+def boxes_differ_only(theirs, ours) -> bool:
+    """Whether two policy configurations differ in the boxes fed (-gt-bb or the detector's) alone."""
+    same = lambda c: (c.base, c.proprio, c.action_repeat)
+    return theirs.gt_boxes != ours.gt_boxes and same(theirs) == same(ours)
+
+
+def fed_other_boxes(policy, variant: str):
+    """`policy`'s weights in the network of `variant`, which differs in the boxes fed alone (the same shapes)."""
+    from dataclasses import replace
+
+    from skills.policy.occp.model import PolicyNet
+
+    net = PolicyNet(replace(policy.config, variant=variant))
+    net.load_state_dict(policy.state_dict())
+    return net.eval()
