@@ -10,7 +10,7 @@ from perception.cod.model import ConditionedDetector
 from perception.cod.train import CODTrainConfig, step_loss, train
 from skills.commands import Command
 from tamp.cli import main
-from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT
+from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT, USAGE
 
 TINY = dict(width=8, embedding=16, image_size=64, demo_size=32, box_head=32, anchor_sizes=(8, 16),
             picks=("blue", "red"), places=("slot",))
@@ -136,6 +136,44 @@ def test_training_resumes_where_it_stopped(tmp_path, monkeypatch):
     assert summary["epochs"] == 2 and len(summary["history"]) == 2
 
 
+def test_the_command_stage_trains_the_demonstration_encoder_alone_and_a_resume_skips_it(tmp_path, monkeypatch):
+    """`command_epochs` passes teach the video encoder (max-pooled) and the command heads which
+    colour each demonstration picks, before detection; the detection layers keep their weights
+    (lr ~ 0 here), and a resumed run does not run the stage again."""
+    import perception.cod.train as cod_train
+
+    frames = synthetic_frames()
+    cfg = CODTrainConfig(epochs=1, demos_per_batch=2, frames_per_demo=2, warmup_steps=1, lr=1e-12, seed=1,
+                         command_epochs=40, command_lr=1e-2)
+    start = tiny_model()
+    start.config = CODConfig(**TINY, video_pool="max")
+    start.reset_video()
+    summary = train(frames, start.config, cfg, tmp_path / "run", {}, progress=False, start=start)
+    losses = summary["command_losses"]
+    assert len(losses) == 40 and losses[-1] < 0.1 * losses[0]
+    model, config = load_detector(tmp_path / "run")
+    assert config["model"]["video_pool"] == "max"
+    with torch.no_grad():
+        picks = [model.config.picks[int(model.aux_pick(model.embed_demo(clip(frames, k))).argmax())] for k in (0, 1)]
+    assert picks == ["red", "blue"]
+    moved = {name for name, w in model.state_dict().items() if not torch.allclose(w, start.state_dict()[name], atol=1e-6)}
+    assert moved and all(name.startswith(("video.", "aux_")) for name in moved)
+
+    def rerun(*args, **kwargs):
+        raise AssertionError("the command stage ran again on resume")
+
+    monkeypatch.setattr(cod_train, "train_commands", rerun)
+    again = train(frames, start.config, CODTrainConfig(**{**cfg.__dict__, "epochs": 2}), tmp_path / "run", {},
+                  progress=False)
+    assert again["epochs"] == 2 and again["command_losses"] == losses
+
+
+def test_a_detector_config_written_before_video_pool_reads_as_mean_pooled():
+    assert CODConfig(**TINY).video_pool == "mean"
+    with pytest.raises(ValueError, match="unknown video_pool 'sum'"):
+        CODConfig(**TINY, video_pool="sum")
+
+
 def test_bad_checkpoints_are_one_line(tmp_path, capsys):
     assert main(["eval-cod", "--model", str(tmp_path / "none"), "--env", "blocks"]) == BAD_CHECKPOINT
     bad = tmp_path / "bad"
@@ -155,6 +193,10 @@ def test_train_cod_refuses_a_dataset_of_the_other_env(tmp_path, capsys):
                  "--cache", str(tmp_path / "cache")])
     err = capsys.readouterr().err
     assert code == BAD_DATASET and "a pick-place dataset, not blocks" in err and err.count("\n") == 1
+    code = main(["train-cod", "--env", "pick-place", "--data", str(tmp_path / "pp.hdf5"), "--out", str(tmp_path / "m"),
+                 "--cache", str(tmp_path / "cache"), "--reinit-video"])
+    err = capsys.readouterr().err
+    assert code == USAGE and "--reinit-video needs --init-from" in err and err.count("\n") == 1
 
 
 @pytest.mark.parametrize("goal, message", [("pink on red", "no block 'pink'"), ("red on red", "on itself"),

@@ -9,6 +9,7 @@ from dataclasses import asdict, dataclass
 COD_CLASSES = ("target", "no-target", "target-place", "no-target-place")
 CTOD_CLASSES = ("target", "no-target")
 VARIANTS = {"cod": COD_CLASSES, "ctod": CTOD_CLASSES}
+VIDEO_POOLS = ("mean", "max")
 
 
 @dataclass
@@ -25,6 +26,7 @@ class CODConfig:
     demo_frames: int = 4
     demo_size: int = 64
     embedding: int = 128
+    video_pool: str = "mean"  # over time and space: "mean", or "max" (reads where a command places, see VideoEncoder)
     embedding_channels: int = 16  # the embedding, tiled over the last feature map (0: FiLM only)
     anchor_sizes: tuple[int, ...] = (12, 24, 48)
     aspect_ratios: tuple[float, ...] = (0.5, 1.0, 2.0)
@@ -39,6 +41,8 @@ class CODConfig:
     def __post_init__(self):
         if self.variant not in VARIANTS:
             raise ValueError(f"unknown variant {self.variant!r}; choose from {', '.join(VARIANTS)}")
+        if self.video_pool not in VIDEO_POOLS:
+            raise ValueError(f"unknown video_pool {self.video_pool!r}; choose from {', '.join(VIDEO_POOLS)}")
         self.anchor_sizes, self.aspect_ratios = tuple(self.anchor_sizes), tuple(self.aspect_ratios)
         self.rpn_train, self.rpn_test = tuple(self.rpn_train), tuple(self.rpn_test)
         self.picks, self.places = tuple(self.picks), tuple(self.places)

@@ -72,10 +72,16 @@ class AgentEncoder(nn.Module):
 class VideoEncoder(nn.Module):
     """(2+1)-D convolutions over (D, 3, T, h, w) demonstration frames and their differences to the
     first frame (what moved): per block a spatial 1x3x3 conv (stride 2 in space) then a temporal
-    3x1x1 conv; global average pool; MLP to `embedding`."""
+    3x1x1 conv; global pool over time and space (`pool`: "mean" or "max"); MLP to `embedding`.
 
-    def __init__(self, width: int, embedding: int):
+    Where a command places a cube shows in a few positions of the last frames only (the picked
+    cube now standing on it); a mean over all positions dilutes that among every other cube, a max
+    keeps it: on fresh blocks scenes the place of a command is read right about 3 times in 4 with
+    "max" and about 1 in 3 with "mean" after the same training (benchmarks/cod/README.md)."""
+
+    def __init__(self, width: int, embedding: int, pool: str = "mean"):
         super().__init__()
+        self.pool = pool
         layers, c_in = [], 6
         for c_out in (width, 2 * width, 4 * width):
             layers += [nn.Conv3d(c_in, c_out, (1, 3, 3), (1, 2, 2), (0, 1, 1)), nn.ReLU(inplace=True),
@@ -86,7 +92,9 @@ class VideoEncoder(nn.Module):
 
     def forward(self, frames):
         motion = frames - frames[:, :, :1]  # what the demonstration moved
-        return self.head(self.convs(torch.cat([frames, motion], dim=1)).mean(dim=(2, 3, 4)))
+        features = self.convs(torch.cat([frames, motion], dim=1))
+        pooled = features.amax(dim=(2, 3, 4)) if self.pool == "max" else features.mean(dim=(2, 3, 4))
+        return self.head(pooled)
 
 
 class ConditionedDetector(nn.Module):
@@ -95,15 +103,21 @@ class ConditionedDetector(nn.Module):
         self.config = config
         c = config
         self.encoder = AgentEncoder(c.width, c.blocks_per_stage)
-        self.video = VideoEncoder(c.width, c.embedding)
+        self.reset_video()
         self.film = nn.ModuleList(nn.Linear(c.embedding, 2 * w) for w in self.encoder.widths)
         for layer in self.film:  # start near the identity modulation, with gradients into the video encoder
             nn.init.normal_(layer.weight, std=0.01)
             nn.init.zeros_(layer.bias)
         self.tile = nn.Linear(c.embedding, c.embedding_channels) if c.embedding_channels else None
+        self.head = _faster_rcnn(c, self.encoder.widths[-1], c.embedding_channels)
+
+    def reset_video(self) -> None:
+        """Fresh weights (from torch's global seed) for the video encoder and the command heads,
+        the rest kept: to relearn the task embedding, e.g. with another `video_pool`."""
+        c = self.config
+        self.video = VideoEncoder(c.width, c.embedding, c.video_pool)
         self.aux_pick = nn.Linear(c.embedding, len(c.picks)) if c.picks else None
         self.aux_place = nn.Linear(c.embedding, len(c.places)) if c.places else None
-        self.head = _faster_rcnn(c, self.encoder.widths[-1], c.embedding_channels)
 
     def embed_demo(self, frames: torch.Tensor) -> torch.Tensor:
         """Task embeddings (D, E) of demonstrations (D, T, 3, h, w) in [0, 1]."""

@@ -35,6 +35,8 @@ class CODTrainConfig:
     weight_decay: float = 1e-4
     warmup_steps: int = 100
     command_batch: int = 28  # extra demonstrations per step for the auxiliary command loss only
+    command_epochs: int = 0  # passes over the demonstrations on the command loss alone, before detecting
+    command_lr: float = 1e-3
     val_fraction: float = 0.1
     holdout_variations: list[str] = field(default_factory=list)
     seed: int = 0
@@ -55,9 +57,8 @@ def training_metadata(env: str, datasets, agent_frames_per_episode: int, frames:
 def batch_tensors(frames: FrameSet, groups, classes: int):
     """(images (B, 3, S, S), demos (D, T, 3, s, s), frames per demo, torchvision targets) of groups."""
     idx = np.concatenate([g for _, g in groups])
-    # contiguous: a channels-last batch of 3 crashes torch 2.14's CPU convolution backward
-    images = torch.from_numpy(frames.images[idx]).permute(0, 3, 1, 2).contiguous().float() / 255
-    demos = torch.from_numpy(frames.demos[[d for d, _ in groups]]).permute(0, 1, 4, 2, 3).contiguous().float() / 255
+    images = torch.from_numpy(frames.images[idx]).permute(0, 3, 1, 2).contiguous().float() / 255  # see clip_tensor
+    demos = clip_tensor(frames.demos[[d for d, _ in groups]])
     counts = torch.tensor([len(g) for _, g in groups])
     targets = []
     for i in idx:
@@ -90,13 +91,50 @@ def step_loss(model: ConditionedDetector, frames: FrameSet, groups, extra_demos=
     if c.picks:
         ids = [d for d, _ in groups] + list(extra_demos)
         if len(extra_demos):
-            extra = torch.from_numpy(frames.demos[list(extra_demos)]).permute(0, 1, 4, 2, 3).contiguous().float() / 255
-            embedding = torch.cat([embedding, model.embed_demo(extra)])
-        parts = [command_parts(frames.demo_variation[d]) for d in ids]
-        picks = torch.tensor([c.picks.index(p) for p, _ in parts])
-        places = torch.tensor([c.places.index(q) for _, q in parts])
-        loss = loss + model.command_loss(embedding, picks, places)
+            embedding = torch.cat([embedding, model.embed_demo(clip_tensor(frames.demos[list(extra_demos)]))])
+        loss = loss + model.command_loss(embedding, *command_targets(c, frames.demo_variation[ids]))
     return loss
+
+
+def command_targets(config: CODConfig, variations) -> tuple[torch.Tensor, torch.Tensor]:
+    """(pick, place) indices into config.picks / config.places of each variation key."""
+    parts = [command_parts(v) for v in variations]
+    return (torch.tensor([config.picks.index(p) for p, _ in parts]),
+            torch.tensor([config.places.index(q) for _, q in parts]))
+
+
+def clip_tensor(clips: np.ndarray) -> torch.Tensor:
+    """Demonstration clips (D, T, s, s, 3) uint8 -> (D, T, 3, s, s) float in [0, 1]."""
+    # contiguous: a channels-last batch of 3 crashes torch 2.14's CPU convolution backward
+    return torch.from_numpy(clips).permute(0, 1, 4, 2, 3).contiguous().float() / 255
+
+
+def train_commands(model: ConditionedDetector, clips: np.ndarray, variations, cfg: CODTrainConfig,
+                   progress: bool = True) -> list[float]:
+    """The video encoder and the command heads alone, on the command loss of demonstration
+    `clips` (D, T, s, s, 3) of command `variations` (`cfg.command_epochs` passes, batches of 32,
+    AdamW at `cfg.command_lr`): they learn what a command picks and where it places from every
+    demonstration, before the detector learns to use the embedding. Deterministic for
+    `cfg.seed`; returns each pass's mean loss."""
+    from tqdm import tqdm
+
+    params = [*model.video.parameters(), *model.aux_pick.parameters(), *model.aux_place.parameters()]
+    opt = torch.optim.AdamW(params, lr=cfg.command_lr, weight_decay=cfg.weight_decay, foreach=True)
+    rng = np.random.default_rng([cfg.seed, 2 * 10**6])
+    picks, places = command_targets(model.config, variations)
+    losses = []
+    model.train()
+    for epoch in tqdm(range(cfg.command_epochs), desc="train-cod commands", unit="epoch", disable=not progress):
+        order, total = rng.permutation(len(clips)), 0.0
+        for i in range(0, len(order), 32):
+            batch = order[i:i + 32]
+            loss = model.command_loss(model.embed_demo(clip_tensor(clips[batch])), picks[batch], places[batch])
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += loss.item() * len(batch)
+        losses.append(total / len(order))
+    return losses
 
 
 def validation_loss(model, frames: FrameSet, indices: np.ndarray, cfg: CODTrainConfig) -> float:
@@ -136,6 +174,10 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
     state_dir = out / ".train-state"
     if resume:
         info = load_training_state(state_dir, model, opt, sched) or info
+    if cfg.command_epochs and "command_losses" not in info:  # a kill during it reruns it, from the start weights
+        info["command_losses"] = train_commands(model, frames.demos[train_demos], frames.demo_variation[train_demos],
+                                                cfg, progress)
+        save_training_state(state_dir, model, opt, sched, info)
     for epoch in range(info["epoch"], cfg.epochs):
         model.train()
         torch.manual_seed(cfg.seed * 100_003 + epoch)  # the heads' box sampling: the same after a resume
@@ -168,4 +210,4 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
         info["epoch"] = epoch + 1
         save_training_state(state_dir, model, opt, sched, info)
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],
-            "train_seconds": info["train_seconds"]}
+            "train_seconds": info["train_seconds"], "command_losses": info.get("command_losses", [])}

@@ -3,12 +3,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, non_negative, positive
 from tamp.exitcodes import SUCCESS
 
 
 def add_parser(sub) -> None:
-    from perception.cod.config import CODConfig, VARIANTS
+    from perception.cod.config import CODConfig, VARIANTS, VIDEO_POOLS
     from skills.sim import ENVS
 
     d = CODConfig()
@@ -36,12 +36,20 @@ def add_parser(sub) -> None:
     p.add_argument("--init-from", type=Path, default=None, metavar="DIR",
                    help="start from this detector's weights (its --variant, --width and --image-size must be the ones given), "
                         "e.g. to train on relabelled or more data")
+    p.add_argument("--video-pool", choices=list(VIDEO_POOLS), default=None,
+                   help="how the demonstration encoder pools over time and space (default: max, or --init-from's)")
+    p.add_argument("--reinit-video", action="store_true",
+                   help="with --init-from: fresh weights for the demonstration encoder and the command heads")
+    p.add_argument("--command-epochs", type=non_negative(int), default=0, metavar="N",
+                   help="first train the demonstration encoder alone for N passes on what each command picks and places")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
     add_verbose(p)
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
+    from dataclasses import replace
+
     from perception.cod import data
     from perception.cod.checkpoint import load_detector
     from perception.cod.config import CODConfig
@@ -60,6 +68,15 @@ def run(args) -> int:
         if ours != theirs:
             raise UsageError(f"--init-from {args.init_from}: variant, width, image size {theirs}, not {ours}")
         model_cfg = start.config
+    model_cfg = replace(model_cfg, video_pool=args.video_pool or (model_cfg.video_pool if start else "max"))
+    if args.reinit_video:
+        if start is None:
+            raise UsageError("--reinit-video needs --init-from")
+        import torch
+
+        torch.manual_seed(args.seed)
+        start.config = model_cfg
+        start.reset_video()
     holdout = [v for v in args.holdout_variations.split(",") if v]
     with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
         frames = data.load(args.data, args.env, args.cache, model_cfg.image_size, args.agent_frames,
@@ -74,8 +91,11 @@ def run(args) -> int:
             raise UsageError(f"--init-from {args.init_from}: its command heads do not know {unknown[0]!r}")
     print(f"{len(frames)} agent frames of {len(set(frames.episode))} episodes, {len(frames.demos)} demonstrations, "
           f"{len(set(frames.variation))} variations")
-    cfg = CODTrainConfig(epochs=args.epochs, lr=args.lr, holdout_variations=holdout, seed=args.seed)
+    cfg = CODTrainConfig(epochs=args.epochs, lr=args.lr, holdout_variations=holdout, seed=args.seed,
+                         command_epochs=args.command_epochs)
     metadata = training_metadata(args.env, args.data, args.agent_frames, frames, __version__, args.init_from)
+    if args.reinit_video:
+        metadata["reinit_video"] = True
     summary = train(frames, model_cfg, cfg, args.out, metadata, resume=not args.no_resume, start=start)
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")

@@ -1,0 +1,84 @@
+"""How well a detector's demonstration encoder reads a command from a clip alone: the video
+encoder and the command heads trained on the command loss (`tamp train-cod --command-epochs`),
+then the share of held-out demonstrations, of other cube sets and scenes, whose pick and place
+the heads name. Chooses `--video-pool` for the blocks detector:
+
+    python benchmarks/cod/command_probe.py --pools mean max --epochs 30 \\
+        --train runs/occp-blocks-data/panda-*.hdf5 runs/cod-blocks-demos/panda-{?,[0-3]?}.hdf5 \\
+        --test runs/cod-blocks-demos/panda-4[0-7].hdf5
+
+Clips are rendered (or read from --cache, the cache `tamp train-cod` uses) at the shipped
+detector's sizes: 4 frames of 64 px, from a 128 px camera.
+"""
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def load_clips(paths: list[Path], cache: Path, workers: int) -> tuple[np.ndarray, np.ndarray]:
+    """(clips, variation keys) of the successful demonstrations of demonstrator datasets."""
+    from perception.cod.data import LABELS_VERSION, render_dataset
+    from skills.render_cache import cached_all
+
+    settings = dict(image_size=128, agent_frames=8, demo_frames=4, demo_size=64)
+    arrays = [a for a in cached_all(paths, cache, settings, render_dataset, {"labels": LABELS_VERSION}, None, workers)
+              if "demos" in a]
+    return np.concatenate([a["demos"] for a in arrays]), np.concatenate([a["demo_variation"] for a in arrays]).astype(str)
+
+
+def accuracy(model, clips: np.ndarray, variations) -> tuple[float, float]:
+    """(pick, place) share of `clips` whose command the heads name."""
+    import torch
+
+    from perception.cod.train import clip_tensor, command_targets
+
+    picks, places = command_targets(model.config, variations)
+    model.eval()
+    with torch.no_grad():
+        embedding = torch.cat([model.embed_demo(clip_tensor(clips[i:i + 64])) for i in range(0, len(clips), 64)])
+        return ((model.aux_pick(embedding).argmax(1) == picks).float().mean().item(),
+                (model.aux_place(embedding).argmax(1) == places).float().mean().item())
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--train", type=Path, nargs="+", required=True, metavar="DATASET")
+    parser.add_argument("--test", type=Path, nargs="+", required=True, metavar="DATASET")
+    parser.add_argument("--pools", nargs="+", default=["mean", "max"])
+    parser.add_argument("--epochs", type=int, default=30)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--cache", type=Path, default=Path("runs/cod-frames"))
+    parser.add_argument("--render-workers", type=int, default=2)
+    args = parser.parse_args()
+
+    import torch
+
+    from perception.cod.config import CODConfig
+    from perception.cod.model import ConditionedDetector
+    from perception.cod.train import CODTrainConfig, command_vocabulary, train_commands
+
+    torch.set_num_threads(2)
+    train_clips, train_keys = load_clips(args.train, args.cache, args.render_workers)
+    test_clips, test_keys = load_clips(args.test, args.cache, args.render_workers)
+    picks, places = command_vocabulary(argparse.Namespace(demo_variation=np.concatenate([train_keys, test_keys])))
+    print(f"{len(train_clips)} training and {len(test_clips)} held-out demonstrations, {args.epochs} epochs, "
+          f"seed {args.seed}\n")
+    print("| video pool | pick, held out | place, held out | place, training | seconds |\n|---|---|---|---|---|")
+    for pool in args.pools:
+        torch.manual_seed(args.seed)
+        model = ConditionedDetector(CODConfig(video_pool=pool, picks=tuple(sorted(picks)), places=tuple(sorted(places))))
+        start = time.perf_counter()
+        train_commands(model, train_clips, train_keys, CODTrainConfig(command_epochs=args.epochs, seed=args.seed),
+                       progress=False)
+        seconds = time.perf_counter() - start
+        pick, place = accuracy(model, test_clips, test_keys)
+        print(f"| {pool} | {pick:.3f} | {place:.3f} | {accuracy(model, train_clips, train_keys)[1]:.3f} | {seconds:.0f} |",
+              flush=True)
+
+
+if __name__ == "__main__":
+    main()
