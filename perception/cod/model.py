@@ -76,8 +76,8 @@ class VideoEncoder(nn.Module):
 
     Where a command places a cube shows in a few positions of the last frames only (the picked
     cube now standing on it); a mean over all positions dilutes that among every other cube, a max
-    keeps it: on fresh blocks scenes the place of a command is read right about 3 times in 4 with
-    "max" and about 1 in 3 with "mean" after the same training (benchmarks/cod/README.md)."""
+    keeps it: trained alike on 1,157 blocks demonstrations, the command head names the place of
+    92% of 140 demonstrations on other cube sets with "max", 49% with "mean" (benchmarks/cod/README.md)."""
 
     def __init__(self, width: int, embedding: int, pool: str = "mean"):
         super().__init__()

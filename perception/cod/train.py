@@ -175,8 +175,10 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
     if resume:
         info = load_training_state(state_dir, model, opt, sched) or info
     if cfg.command_epochs and "command_losses" not in info:  # a kill during it reruns it, from the start weights
+        begin = time.perf_counter()
         info["command_losses"] = train_commands(model, frames.demos[train_demos], frames.demo_variation[train_demos],
                                                 cfg, progress)
+        info["command_seconds"] = time.perf_counter() - begin
         save_training_state(state_dir, model, opt, sched, info)
     for epoch in range(info["epoch"], cfg.epochs):
         model.train()
@@ -210,4 +212,5 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
         info["epoch"] = epoch + 1
         save_training_state(state_dir, model, opt, sched, info)
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],
-            "train_seconds": info["train_seconds"], "command_losses": info.get("command_losses", [])}
+            "train_seconds": info["train_seconds"], "command_losses": info.get("command_losses", []),
+            "command_seconds": info.get("command_seconds", 0.0)}

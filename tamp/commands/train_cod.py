@@ -97,6 +97,9 @@ def run(args) -> int:
     if args.reinit_video:
         metadata["reinit_video"] = True
     summary = train(frames, model_cfg, cfg, args.out, metadata, resume=not args.no_resume, start=start)
+    if summary["command_losses"]:
+        print(f"command passes: loss {summary['command_losses'][0]:.3f} -> {summary['command_losses'][-1]:.3f} "
+              f"({summary['command_seconds'] / 60:.1f} min)")
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
     return SUCCESS
