@@ -168,10 +168,47 @@ def test_the_command_stage_trains_the_demonstration_encoder_alone_and_a_resume_s
     assert again["epochs"] == 2 and again["command_losses"] == losses
 
 
-def test_a_detector_config_written_before_video_pool_reads_as_mean_pooled():
-    assert CODConfig(**TINY).video_pool == "mean"
+def test_a_detector_config_written_before_video_pool_reads_as_mean_pooled(tmp_path):
+    import json
+
+    save_detector(tiny_model(), tmp_path / "old", {"env": "blocks"})
+    config = json.loads((tmp_path / "old" / "config.json").read_text())
+    del config["model"]["video_pool"]
+    (tmp_path / "old" / "config.json").write_text(json.dumps(config))
+    model, _ = load_detector(tmp_path / "old", "blocks")
+    assert model.config.video_pool == "mean" and model.video.pool == "mean"
     with pytest.raises(ValueError, match="unknown video_pool 'sum'"):
         CODConfig(**TINY, video_pool="sum")
+
+
+def test_train_cod_pools_as_its_start_or_the_run_it_resumes_else_max(tmp_path):
+    import argparse
+
+    from tamp.commands.train_cod import _pool_of
+
+    args = lambda out, no_resume=False: argparse.Namespace(out=out, no_resume=no_resume)
+    assert _pool_of(None, args(tmp_path / "fresh")) == "max"
+    save_detector(tiny_model(), tmp_path / "old", {"env": "blocks"})  # a mean-pooled run in OUT
+    assert _pool_of(None, args(tmp_path / "old")) == "mean"
+    assert _pool_of(None, args(tmp_path / "old", no_resume=True)) == "max"
+    start = ConditionedDetector(CODConfig(**TINY, video_pool="max"))
+    assert _pool_of(start, args(tmp_path / "old")) == "max"
+
+
+def test_max_pooling_reads_the_strongest_position_where_mean_pooling_averages():
+    """The same weights and clip: the max-pooled embedding is the head of the feature maxima, and
+    differs from the mean-pooled one."""
+    mean = tiny_model().eval()
+    peak = ConditionedDetector(CODConfig(**TINY, video_pool="max")).eval()
+    peak.load_state_dict(mean.state_dict())
+    frames = clip(synthetic_frames(2), 0)
+    with torch.no_grad():
+        x = (frames - 0.5) / 0.25
+        x = x.permute(0, 2, 1, 3, 4)
+        features = peak.video.convs(torch.cat([x, x - x[:, :, :1]], dim=1))
+        assert torch.allclose(peak.embed_demo(frames), peak.video.head(features.amax(dim=(2, 3, 4))))
+        assert torch.allclose(mean.embed_demo(frames), mean.video.head(features.mean(dim=(2, 3, 4))))
+        assert not torch.allclose(peak.embed_demo(frames), mean.embed_demo(frames))
 
 
 def test_bad_checkpoints_are_one_line(tmp_path, capsys):

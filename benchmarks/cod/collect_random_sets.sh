@@ -12,13 +12,18 @@ per=${3:-1}
 seed=${4:-0}
 robot=${5:-panda}
 mkdir -p "$out"
-python - "$sets" "$seed" > "$out/sets.txt" <<'PY'
+python - "$sets" "$seed" > "$out/sets.new" <<'PY'
 import random, sys
 from domains.blocksworld.tabletop import COLOURS, MAX_CUBES, MIN_CUBES
 rng = random.Random(int(sys.argv[2]))
 for _ in range(int(sys.argv[1])):
     print(",".join(rng.sample(sorted(COLOURS), rng.randint(MIN_CUBES, MAX_CUBES))))
 PY
+if [ -e "$out/sets.txt" ] && ! cmp -s "$out/sets.txt" "$out/sets.new"; then
+  echo "$out holds episodes of other cube sets (another SETS or SEED): choose another OUT_DIR" >&2
+  rm "$out/sets.new"; exit 2
+fi
+mv "$out/sets.new" "$out/sets.txt"
 i=0
 while read -r cubes; do
   n=$(echo "$cubes" | tr ',' '\n' | wc -l)

@@ -103,12 +103,13 @@ class ConditionedDetector(nn.Module):
         self.config = config
         c = config
         self.encoder = AgentEncoder(c.width, c.blocks_per_stage)
-        self.reset_video()
+        self.video = VideoEncoder(c.width, c.embedding, c.video_pool)
         self.film = nn.ModuleList(nn.Linear(c.embedding, 2 * w) for w in self.encoder.widths)
         for layer in self.film:  # start near the identity modulation, with gradients into the video encoder
             nn.init.normal_(layer.weight, std=0.01)
             nn.init.zeros_(layer.bias)
         self.tile = nn.Linear(c.embedding, c.embedding_channels) if c.embedding_channels else None
+        self.aux_pick, self.aux_place = self._command_heads()  # created in this order: a seed gives the same weights
         self.head = _faster_rcnn(c, self.encoder.widths[-1], c.embedding_channels)
 
     def reset_video(self) -> None:
@@ -116,8 +117,12 @@ class ConditionedDetector(nn.Module):
         the rest kept: to relearn the task embedding, e.g. with another `video_pool`."""
         c = self.config
         self.video = VideoEncoder(c.width, c.embedding, c.video_pool)
-        self.aux_pick = nn.Linear(c.embedding, len(c.picks)) if c.picks else None
-        self.aux_place = nn.Linear(c.embedding, len(c.places)) if c.places else None
+        self.aux_pick, self.aux_place = self._command_heads()
+
+    def _command_heads(self) -> tuple[nn.Linear | None, nn.Linear | None]:
+        c = self.config
+        return (nn.Linear(c.embedding, len(c.picks)) if c.picks else None,
+                nn.Linear(c.embedding, len(c.places)) if c.places else None)
 
     def embed_demo(self, frames: torch.Tensor) -> torch.Tensor:
         """Task embeddings (D, E) of demonstrations (D, T, 3, h, w) in [0, 1]."""

@@ -174,7 +174,7 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
     state_dir = out / ".train-state"
     if resume:
         info = load_training_state(state_dir, model, opt, sched) or info
-    if cfg.command_epochs and "command_losses" not in info:  # a kill during it reruns it, from the start weights
+    if cfg.command_epochs and info["epoch"] == 0 and "command_losses" not in info:  # a kill during it reruns it
         begin = time.perf_counter()
         info["command_losses"] = train_commands(model, frames.demos[train_demos], frames.demo_variation[train_demos],
                                                 cfg, progress)

@@ -1,6 +1,7 @@
 """`tamp train-cod`: train the Conditioned Object Detector (COD / CTOD) on episode datasets."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, non_negative, positive
@@ -47,6 +48,22 @@ def add_parser(sub) -> None:
     p.set_defaults(run=run)
 
 
+def _pool_of(start, args) -> str:
+    """The demonstration encoder's pooling when --video-pool is not given: the start's, else that
+    of the run being resumed in OUT (a config.json written before the option reads as mean), else max."""
+    if start is not None:
+        return start.config.video_pool
+    config = args.out / "config.json"
+    if not args.no_resume and config.exists():
+        import json
+
+        try:
+            return json.loads(config.read_text()).get("model", {}).get("video_pool", "mean")
+        except (OSError, ValueError, AttributeError):
+            pass  # an unreadable OUT is reported where the training state is read
+    return "max"
+
+
 def run(args) -> int:
     from dataclasses import replace
 
@@ -68,7 +85,10 @@ def run(args) -> int:
         if ours != theirs:
             raise UsageError(f"--init-from {args.init_from}: variant, width, image size {theirs}, not {ours}")
         model_cfg = start.config
-    model_cfg = replace(model_cfg, video_pool=args.video_pool or (model_cfg.video_pool if start else "max"))
+    model_cfg = replace(model_cfg, video_pool=args.video_pool or _pool_of(start, args))
+    if start is not None and model_cfg.video_pool != start.config.video_pool and not args.reinit_video:
+        print(f"note: --init-from {args.init_from}'s demonstration encoder was trained {start.config.video_pool}-pooled "
+              f"and now runs {model_cfg.video_pool}-pooled; --reinit-video starts it afresh", file=sys.stderr)
     if args.reinit_video:
         if start is None:
             raise UsageError("--reinit-video needs --init-from")
