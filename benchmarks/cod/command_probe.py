@@ -7,8 +7,8 @@ the heads name. Chooses `--video-pool` for the blocks detector:
         --train runs/occp-blocks-data/panda-*.hdf5 runs/cod-blocks-demos/panda-{?,[0-3]?}.hdf5 \\
         --test runs/cod-blocks-demos/panda-4[0-7].hdf5
 
-Clips are rendered (or read from --cache, the cache `tamp train-cod` uses) at the shipped
-detector's sizes: 4 frames of 64 px, from a 128 px camera.
+Clips are rendered (or read from --cache, the cache `tamp train-cod` uses) at the detector's
+default sizes: 4 frames of 64 px, from a 128 px camera.
 """
 from __future__ import annotations
 
@@ -21,10 +21,12 @@ import numpy as np
 
 def load_clips(paths: list[Path], cache: Path, workers: int) -> tuple[np.ndarray, np.ndarray]:
     """(clips, variation keys) of the successful demonstrations of demonstrator datasets."""
+    from perception.cod.config import CODConfig
     from perception.cod.data import LABELS_VERSION, render_dataset
     from skills.render_cache import cached_all
 
-    settings = dict(image_size=128, agent_frames=8, demo_frames=4, demo_size=64)
+    c = CODConfig()  # the settings of `tamp train-cod` (8 agent frames an episode), so its cache serves
+    settings = dict(image_size=c.image_size, agent_frames=8, demo_frames=c.demo_frames, demo_size=c.demo_size)
     arrays = [a for a in cached_all(paths, cache, settings, render_dataset, {"labels": LABELS_VERSION}, None, workers)
               if "demos" in a]
     return np.concatenate([a["demos"] for a in arrays]), np.concatenate([a["demo_variation"] for a in arrays]).astype(str)
