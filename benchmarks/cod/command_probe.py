@@ -61,12 +61,13 @@ def main() -> None:
 
     from perception.cod.config import CODConfig
     from perception.cod.model import ConditionedDetector
-    from perception.cod.train import CODTrainConfig, command_vocabulary, train_commands
+    from perception.cod.train import CODTrainConfig, command_parts, train_commands
 
     torch.set_num_threads(2)
     train_clips, train_keys = load_clips(args.train, args.cache, args.render_workers)
     test_clips, test_keys = load_clips(args.test, args.cache, args.render_workers)
-    picks, places = command_vocabulary(argparse.Namespace(demo_variation=np.concatenate([train_keys, test_keys])))
+    parts = {command_parts(v) for v in np.concatenate([train_keys, test_keys])}
+    picks, places = {p for p, _ in parts}, {q for _, q in parts}
     print(f"{len(train_clips)} training and {len(test_clips)} held-out demonstrations, {args.epochs} epochs, "
           f"seed {args.seed}\n")
     print("| video pool | pick, held out | place, held out | place, training | seconds |\n|---|---|---|---|---|")
