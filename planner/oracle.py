@@ -97,9 +97,11 @@ def fast_downward_script() -> Path:
 
 
 def run_fast_downward(domain: str | Path, problem: str | Path, config: str = "astar-lmcut",
-                      time_limit: float | None = None, memory_limit_mb: int | None = None) -> FDRun:
-    """Run the bundled Fast Downward with a named configuration (see CONFIGS)."""
-    if config not in CONFIGS:
+                      time_limit: float | None = None, memory_limit_mb: int | None = None,
+                      options: list[str] | None = None) -> FDRun:
+    """Run the bundled Fast Downward with a named configuration (see CONFIGS), or with the
+    planner `options` given (e.g. ["--search", "astar(lmcut(), bound=0)"]) instead."""
+    if options is None and config not in CONFIGS:
         raise KeyError(f"unknown Fast Downward configuration '{config}' (choose from {', '.join(CONFIGS)})")
     with tempfile.TemporaryDirectory(prefix="fd-") as tmp:
         cmd = [sys.executable, str(fast_downward_script()), "--plan-file", str(Path(tmp) / "plan")]
@@ -107,7 +109,7 @@ def run_fast_downward(domain: str | Path, problem: str | Path, config: str = "as
             cmd += ["--overall-time-limit", f"{max(1, int(time_limit))}s"]
         if memory_limit_mb is not None:
             cmd += ["--overall-memory-limit", f"{int(memory_limit_mb)}M"]
-        options = CONFIGS[config]
+        options = CONFIGS[config] if options is None else options
         driver = options if options[0] == "--alias" else []  # driver options precede the files
         cmd += [*driver, str(Path(domain).resolve()), str(Path(problem).resolve()),
                 *([] if driver else options)]

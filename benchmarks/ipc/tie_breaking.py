@@ -15,14 +15,13 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 if __package__ in (None, ""):  # run as a script: make `benchmarks` importable
     sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from benchmarks.ipc.run import REPO, head_commit, problem_pairs, problem_set_parser, recorded  # noqa: E402
-from planner.oracle import fast_downward_script, parse_fd_log  # noqa: E402
+from planner.oracle import run_fast_downward  # noqa: E402
 
 SETTINGS = ((False, False), (True, False), (False, True), (True, True))
 
@@ -35,11 +34,7 @@ def label(goal_zone: bool, border: bool) -> str:
 def fd_initial_h(domain: Path, problem: Path, goal_zone: bool, border: bool, limit: float) -> int | None:
     search = (f"astar(lmcut(goal_zone_detection={str(goal_zone).lower()}, "
               f"border_detection={str(border).lower()}), bound=0)")
-    cmd = [sys.executable, str(fast_downward_script()), "--overall-time-limit", f"{max(1, int(limit))}s",
-           str(domain.resolve()), str(problem.resolve()), "--search", search]
-    with tempfile.TemporaryDirectory(prefix="fd-") as tmp:
-        done = subprocess.run(cmd, capture_output=True, text=True, cwd=tmp)
-    return parse_fd_log(done.stdout + done.stderr).initial_h
+    return run_fast_downward(domain, problem, time_limit=limit, options=["--search", search]).initial_h
 
 
 def our_initial_h(domain: Path, problem: Path, limit: float) -> list | str:
@@ -81,6 +76,8 @@ def write_table(rows: list[dict], out: Path, command: str) -> None:
 def main() -> None:
     ap = problem_set_parser(__doc__, 60.0, "seconds per planner, problem and setting")
     opts = ap.parse_args()
+    if opts.benchmarks is None:
+        ap.error("--benchmarks is required")
     opts.out.mkdir(parents=True, exist_ok=True)
     runs = opts.out / "tie-breaking.jsonl"
     done = recorded(runs)
