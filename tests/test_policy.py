@@ -605,11 +605,14 @@ def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
 
     policy = object.__new__(LearnedPolicy)  # the decision alone: no checkpoint needed
     policy.c, policy.enable, policy.released = PolicyConfig(variant="mosaic-cod-p"), EnableSignal(), 0
-    policy.rng = np.random.default_rng(0)
+    policy.rng, policy.release_lift, policy.lifted = np.random.default_rng(0), 0.05, 0.0
     draws = [policy._closes(0.2) for _ in range(2000)]
     assert abs(np.mean(draws) - 0.2) < 0.03  # reaching: a close with probability 0.2 per policy step
     assert not any(policy._closes(0.0) for _ in range(100)) and all(policy._closes(1.0) for _ in range(100))
-    policy.enable.update([0, 0, 0, 0, 0, 0, 1])  # placing from now on: an open with probability 1 - mass
+    policy.enable.update([0, 0, 0, 0, 0, 0, 1])  # placing from now on
+    policy.lifted = 0.049  # not lifted far enough yet: the grasp holds whatever the mass
+    assert all(policy._closes(0.0) for _ in range(100))
+    policy.lifted = 0.05  # lifted: an open with probability 1 - mass
     draws = [policy._closes(0.7) for _ in range(2000)]
     assert abs(np.mean(draws) - 0.7) < 0.03 and all(policy._closes(1.0) for _ in range(100))
     policy.released = 1  # once open, it stays open, whatever the mass

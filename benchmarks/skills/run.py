@@ -44,7 +44,7 @@ THESIS_TASK = {"pick-place": "Pick-Place", "blocks": "Stack-Block"}
 
 
 def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list[str], episodes: int,
-                  repeats: int, seed: int) -> dict:
+                  repeats: int, seed: int, release_lift: float | None = None) -> dict:
     """`evaluate_skill` on some of the variations, in this process (one thread)."""
     import torch
 
@@ -54,8 +54,10 @@ def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list
     from tamp.arguments import plugin_context
 
     torch.set_num_threads(1)
-    made = make_policy("scripted") if policy == "scripted" else \
-        make_policy("occp", plugin_context(argparse.Namespace(seed=seed), Path(policy)))
+    context = plugin_context(argparse.Namespace(seed=seed), Path(policy))
+    if release_lift is not None:
+        context["release_lift"] = release_lift
+    made = make_policy("scripted") if policy == "scripted" else make_policy("occp", context)
     env = make_env(env_name, robot="ur5e", **({"cubes": cubes} if env_name == "blocks" else {}))
     try:
         return evaluate_skill(made, env, variations, episodes, repeats, seed)
@@ -95,10 +97,18 @@ def run(args) -> Path:
     with ProcessPoolExecutor(len(chunks), mp_context=multiprocessing.get_context("spawn")) as pool:
         parts = list(pool.map(evaluate_part, [args.policy] * len(chunks), [args.env] * len(chunks),
                               [list(c) for c in chunks], [cubes] * len(chunks), [args.episodes] * len(chunks),
-                              [args.repeats] * len(chunks), [args.seed] * len(chunks)))
+                              [args.repeats] * len(chunks), [args.seed] * len(chunks),
+                              [args.release_lift] * len(chunks)))
     result = merge(parts)
     name = "scripted" if args.policy == "scripted" else Path(args.policy).name
-    result.update(policy=str(args.policy), variant=config.get("model", {}).get("variant", "scripted expert"),
+    if args.release_lift is not None:
+        name += f"-lift{args.release_lift:g}"
+    from skills.policy.learned import RELEASE_LIFT
+
+    variant = config.get("model", {}).get("variant", "scripted expert")
+    lift = RELEASE_LIFT if args.release_lift is None else args.release_lift
+    result.update(release_lift=lift if variant.startswith("mosaic-cod") else None)
+    result.update(policy=str(args.policy), variant=variant,
                   env=args.env, cubes=cubes if args.env == "blocks" else None, seed=args.seed,
                   command=f"python benchmarks/skills/run.py {' '.join(sys.argv[1:])}",
                   machine=f"{platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__}, CPU only, "
@@ -123,7 +133,8 @@ def table(results_dir: Path) -> list[str]:
              "Rates in percent, mean ± std over the repeats (the thesis' protocol: 10 episodes x 3 repeats per "
              "variation). Every rollout is a fresh scene (seeds unseen in training) and a fresh Panda "
              "demonstration. Our rows come from `benchmarks/skills/run.py`; each row's command is listed below "
-             "its table.", ""]
+             "its table. \"lift\": how far a mosaic-cod policy lifts a grasped object before it may draw the "
+             "release (`--release-lift`; 0 cm in the runs made before the hold existed).", ""]
     for env in THESIS:
         mine = [r for r in runs if r["env"] == env]
         if not mine:
@@ -132,8 +143,10 @@ def table(results_dir: Path) -> list[str]:
                   "| policy | variant | variations x episodes x repeats | " + " | ".join(HEADS) + " |",
                   "|---|---|---|" + "---|" * len(HEADS)]
         for r in mine:
+            variant = r["variant"] + ("" if not r["variant"].startswith("mosaic-cod") else
+                                      f", lift {100 * r.get('release_lift', 0):g} cm")
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
-            lines.append(f"| `{r['policy']}` | {r['variant']} | {shape} | "
+            lines.append(f"| `{r['policy']}` | {variant} | {shape} | "
                          + " | ".join(cell(100 * r[k], 100 * r[k + '_std']) for k in COLUMNS) + " |")
         for method, row in THESIS[env].items():
             lines.append(f"| thesis | {method} | all x 10 x 3 | " + " | ".join(cell(v) for v in row) + " |")
@@ -142,7 +155,8 @@ def table(results_dir: Path) -> list[str]:
             ms = r.get("ms_per_step")
             lines.append(f"- `{r['command']}`: {r['seconds'] / 60:.1f} min on {r['machine']}"
                          + (f"; detector + policy {ms:.1f} ms per policy step" if ms else "")
-                         + (f"; {r['sim_errors']} simulator abort(s) redrawn" if r["sim_errors"] else ""))
+                         + (f"; {r['sim_errors']} simulator abort(s) redrawn" if r["sim_errors"] else "")
+                         + (f" ({r['note']})" if r.get("note") else ""))
         lines.append("")
     return lines
 
@@ -159,6 +173,9 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--out", type=Path, default=RESULTS)
     ap.add_argument("--table-only", action="store_true")
+    ap.add_argument("--release-lift", type=float, default=None,
+                    help="metres a learned mosaic-cod policy lifts a grasped object before it may release it "
+                         "(default: skills.policy.learned.RELEASE_LIFT; 0: no hold)")
     args = ap.parse_args()
     if not args.table_only:
         if not (args.policy and args.env):

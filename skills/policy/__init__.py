@@ -28,9 +28,10 @@ def _scripted(context):
 
 
 def _learned(context):
-    from skills.policy.learned import LearnedPolicy
+    from skills.policy.learned import RELEASE_LIFT, LearnedPolicy
 
-    return LearnedPolicy(context.get("model"), context.get("demonstration"))
+    return LearnedPolicy(context.get("model"), context.get("demonstration"),
+                         release_lift=context.get("release_lift", RELEASE_LIFT))
 
 
 POLICIES: dict[str, Callable] = {

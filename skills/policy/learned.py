@@ -8,7 +8,7 @@ then): the front image, proprioception and the boxes the variant sees (the detec
 target and place boxes, or the ground truth for -gt-bb) give the mixture; the arm's action is
 the mixture's mode, the gripper's is close (+1) or open (-1) by `_closes` (for mosaic-cod both
 one-time events, the grasp and the release, drawn from the mixture's mass above 0, the release
-then latched; for the one-module variants more than half that mass), repeated until the next
+only once the object is lifted `release_lift` above the grasp and then latched; for the one-module variants more than half that mass), repeated until the next
 policy step; the enable signal picks the module. The skill is done once the placing module has
 held the gripper open for `RELEASE_STEPS` policy steps.
 The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
@@ -32,6 +32,7 @@ from skills.policy.occp.enable import EnableSignal
 
 DEFAULT_MODEL = Path("checkpoints/occp-blocks")
 RELEASE_STEPS = 3
+RELEASE_LIFT = 0.05  # metres the end effector rises above its grasp height before a release may be drawn
 REACHING_PHASE, PLACING_PHASE = 0, 4  # indices into skills.scripted.PHASES: approach, move
 VIDEO_SIZE = 256
 
@@ -39,7 +40,8 @@ VIDEO_SIZE = 256
 class LearnedPolicy:
     name = "occp"
 
-    def __init__(self, model: str | Path | None = None, demonstration=None, detector: str | Path | None = None):
+    def __init__(self, model: str | Path | None = None, demonstration=None, detector: str | Path | None = None,
+                 release_lift: float = RELEASE_LIFT):
         from skills.policy.occp.checkpoint import load_policy
 
         self.net, self.config = load_policy(model or DEFAULT_MODEL)
@@ -49,6 +51,7 @@ class LearnedPolicy:
             from perception.cod.checkpoint import load_detector
             self.detector, _ = load_detector(detector or self.config.get("cod"), self.config["env"])
         self.demonstration = demonstration
+        self.release_lift = release_lift
         self.compute_seconds, self.compute_steps = 0.0, 0  # detector + policy time per policy step
         self.frames: list | None = None
 
@@ -65,6 +68,7 @@ class LearnedPolicy:
         self.rng = np.random.default_rng(zlib.crc32(np.ascontiguousarray(env.flat_state()).tobytes()))  # per scene
         self.enable = EnableSignal()
         self.steps, self.released, self.action = 0, 0, None
+        self.grasp_z, self.lifted = None, 0.0  # the end effector's height at the grasp, its rise since
         self.done = False
         self.last_boxes = np.full((2, 4), np.nan, np.float32)
         if self.frames is not None:
@@ -91,9 +95,14 @@ class LearnedPolicy:
         with torch.inference_mode():
             params = self.net(tensor, self.tokens, boxes, proprio, torch.tensor([self.enable.placing]))
         action = mixture.mode(params)[0].numpy().astype(np.float64)
+        eef_z = float(observation["robot0_eef_pos"][2])
+        if self.grasp_z is not None:
+            self.lifted = max(self.lifted, eef_z - self.grasp_z)
         action[-1] = 1.0 if self._closes(float(mixture.mass_above(params)[0, -1])) else -1.0
         was_placing = self.enable.placing
         self.enable.update(action)
+        if self.enable.placing and self.grasp_z is None:
+            self.grasp_z = eef_z
         self.released = self.released + 1 if was_placing and action[-1] < 0 else 0
         self.done = self.released >= RELEASE_STEPS
         self.compute_seconds += time.perf_counter() - start
@@ -111,10 +120,15 @@ class LearnedPolicy:
         bin, so it never opened: benchmarks/skills/README.md). So both are drawn from the mass at
         every policy step: the event comes within a few steps there and seldom on the way; once
         the placing module has opened (`released` counts only its steps), the gripper stays open.
+        Right after the grasp the blocks placing module's mass on "closed" is only 0.5-0.8, so the
+        draw dropped the cube there; the expert always lifts it first, so no release is drawn
+        before the end effector has risen `release_lift` above its grasp height (0: no such hold).
         Else the gripper closes where more than half the mass is above 0."""
         if self.c.base == "mosaic-cod":
             if self.released:  # the release is latched: the skill is ending
                 return False
+            if self.enable.placing and self.lifted < self.release_lift:
+                return True  # hold the grasped object until it is lifted
             return bool(self.rng.random() < mass_above)
         return mass_above > 0.5
 
