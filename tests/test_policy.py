@@ -598,6 +598,29 @@ def test_standardising_the_inputs_keeps_the_outputs_and_centres_the_first_layer(
         torch.testing.assert_close(module.extra_mean[:4], 2 * b["boxes"][:, 0].mean(0))
 
 
+def test_the_grasp_is_held_until_the_end_effector_has_risen_release_lift():
+    from skills.policy.learned import RELEASE_STEPS, LearnedPolicy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.enable import EnableSignal
+
+    def policy(variant):
+        p = object.__new__(LearnedPolicy)  # the decision alone: no checkpoint needed
+        p.c, p.enable, p.rng, p.release_lift = PolicyConfig(variant=variant), EnableSignal(), np.random.default_rng(0), 0.05
+        p.released, p.done, p.grasp_z, p.lifted = 0, False, None, 0.0
+        return p
+
+    p = policy("mosaic-cod-p")
+    assert p._gripper(0.0, 0.30) == -1.0 and p.grasp_z is None  # reaching, no close drawn on mass 0
+    assert p._gripper(1.0, 0.10) == 1.0 and p.enable.placing and p.grasp_z == 0.10  # the grasp
+    assert [p._gripper(0.0, z) for z in (0.11, 0.149, 0.12)] == [1.0] * 3  # held: not 5 cm above yet
+    assert abs(p.lifted - 0.049) < 1e-9
+    assert p._gripper(0.0, 0.16) == -1.0  # lifted 6 cm: the release is drawn (mass 0: it opens)
+    assert [p._gripper(1.0, 0.05) for _ in range(RELEASE_STEPS - 1)] == [-1.0] * (RELEASE_STEPS - 1)
+    assert p.done  # open for RELEASE_STEPS policy steps: the skill ends
+    one_module = policy("mosaic-ctod-p")  # thresholded, no hold
+    assert one_module._gripper(1.0, 0.10) == 1.0 and one_module._gripper(0.0, 0.10) == -1.0
+
+
 def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
     from skills.policy.learned import LearnedPolicy
     from skills.policy.occp.config import PolicyConfig

@@ -114,7 +114,8 @@ def write_table(rows: list[dict], out: Path, command: str) -> None:
 def problem_set_parser(description: str, time_limit: float, limit_help: str) -> argparse.ArgumentParser:
     """The options that choose the problems, their time limit and the results folder."""
     ap = argparse.ArgumentParser(description=description, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--benchmarks", type=Path, help="a checkout of aibasel/downward-benchmarks (required to run any)")
+    ap.add_argument("--benchmarks", type=Path, default=Path("runs/downward-benchmarks"),
+                    help="a checkout of aibasel/downward-benchmarks (default: %(default)s)")
     ap.add_argument("--problems", type=int, default=2, help="first problems per domain")
     ap.add_argument("--time-limit", type=float, default=time_limit, help=limit_help)
     ap.add_argument("--domains", default=",".join(DOMAINS), help="comma-separated domain folders")
@@ -135,8 +136,8 @@ def main() -> None:
     ap.add_argument("--table-only", action="store_true",
                     help="write the table of the runs recorded in OUT/runs.jsonl, run nothing (no checkout read)")
     opts = ap.parse_args()
-    if opts.benchmarks is None and not opts.table_only:
-        ap.error("--benchmarks is required unless --table-only")
+    if not opts.table_only and not opts.benchmarks.is_dir():
+        ap.error(f"{opts.benchmarks}: no such folder (a checkout of aibasel/downward-benchmarks)")
     opts.out.mkdir(parents=True, exist_ok=True)
     runs = opts.out / "runs.jsonl"
     done = recorded(runs)
@@ -157,7 +158,7 @@ def main() -> None:
     # the table holds every recorded run of the chosen domains (the checkout is not read for it)
     rows = sorted((r for r in done.values() if r["domain"] in domains),
                   key=lambda r: (domains.index(r["domain"]), r["problem"]))
-    command = (f"python benchmarks/ipc/run.py --benchmarks {opts.benchmarks or 'CHECKOUT'} --problems {opts.problems} "
+    command = (f"python benchmarks/ipc/run.py --benchmarks {opts.benchmarks} --problems {opts.problems} "
                f"--time-limit {opts.time_limit:g}")
     write_table(rows, opts.out, command)
 

@@ -76,8 +76,8 @@ def write_table(rows: list[dict], out: Path, command: str) -> None:
 def main() -> None:
     ap = problem_set_parser(__doc__, 60.0, "seconds per planner, problem and setting")
     opts = ap.parse_args()
-    if opts.benchmarks is None:
-        ap.error("--benchmarks is required")
+    if not opts.benchmarks.is_dir():
+        ap.error(f"{opts.benchmarks}: no such folder (a checkout of aibasel/downward-benchmarks)")
     opts.out.mkdir(parents=True, exist_ok=True)
     runs = opts.out / "tie-breaking.jsonl"
     done = recorded(runs)

@@ -100,14 +100,14 @@ def run(args) -> Path:
                               [args.repeats] * len(chunks), [args.seed] * len(chunks),
                               [args.release_lift] * len(chunks)))
     result = merge(parts)
-    name = "scripted" if args.policy == "scripted" else Path(args.policy).name
-    if args.release_lift is not None:
-        name += f"-lift{args.release_lift:g}"
     from skills.policy.learned import RELEASE_LIFT
 
     variant = config.get("model", {}).get("variant", "scripted expert")
     lift = RELEASE_LIFT if args.release_lift is None else args.release_lift
-    result.update(release_lift=lift if variant.startswith("mosaic-cod") else None)
+    name = "scripted" if args.policy == "scripted" else Path(args.policy).name
+    if draws_release(variant) and lift != RELEASE_LIFT:
+        name += f"-lift{lift:g}"
+    result.update(release_lift=lift if draws_release(variant) else None)
     result.update(policy=str(args.policy), variant=variant,
                   env=args.env, cubes=cubes if args.env == "blocks" else None, seed=args.seed,
                   command=f"python benchmarks/skills/run.py {' '.join(sys.argv[1:])}",
@@ -118,6 +118,16 @@ def run(args) -> Path:
     path = args.out / f"{name}-{args.env}.json"
     path.write_text(json.dumps(result, indent=1) + "\n")
     return path
+
+
+def draws_release(variant: str) -> bool:
+    """Whether a policy of `variant` draws its release (mosaic-cod, any suffix): the lift hold applies."""
+    from skills.policy.occp.config import parse_variant
+
+    try:
+        return parse_variant(variant)[0] == "mosaic-cod"
+    except ValueError:  # the scripted expert
+        return False
 
 
 def cell(value, std=None) -> str:
@@ -133,8 +143,8 @@ def table(results_dir: Path) -> list[str]:
              "Rates in percent, mean ± std over the repeats (the thesis' protocol: 10 episodes x 3 repeats per "
              "variation). Every rollout is a fresh scene (seeds unseen in training) and a fresh Panda "
              "demonstration. Our rows come from `benchmarks/skills/run.py`; each row's command is listed below "
-             "its table. \"lift\": how far a mosaic-cod policy lifts a grasped object before it may draw the "
-             "release (`--release-lift`; 0 cm in the runs made before the hold existed).", ""]
+             "its table. \"lift\": how far a mosaic-cod policy's end effector rises after the grasp before it "
+             "may draw the release (`--release-lift`; 0 cm in the runs made before the hold existed).", ""]
     for env in THESIS:
         mine = [r for r in runs if r["env"] == env]
         if not mine:
@@ -143,8 +153,8 @@ def table(results_dir: Path) -> list[str]:
                   "| policy | variant | variations x episodes x repeats | " + " | ".join(HEADS) + " |",
                   "|---|---|---|" + "---|" * len(HEADS)]
         for r in mine:
-            variant = r["variant"] + ("" if not r["variant"].startswith("mosaic-cod") else
-                                      f", lift {100 * r.get('release_lift', 0):g} cm")
+            variant = r["variant"] + (f", lift {100 * r.get('release_lift', 0):g} cm" if draws_release(r["variant"])
+                                      else "")
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "
                          + " | ".join(cell(100 * r[k], 100 * r[k + '_std']) for k in COLUMNS) + " |")
@@ -174,7 +184,7 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=RESULTS)
     ap.add_argument("--table-only", action="store_true")
     ap.add_argument("--release-lift", type=float, default=None,
-                    help="metres a learned mosaic-cod policy lifts a grasped object before it may release it "
+                    help="metres a learned mosaic-cod policy's end effector rises after the grasp before it may release "
                          "(default: skills.policy.learned.RELEASE_LIFT; 0: no hold)")
     args = ap.parse_args()
     if not args.table_only:

@@ -6,10 +6,10 @@ maker (the scripted Panda on a fresh scene) and embedded once, for the policy an
 detector. Per policy step (every `action_repeat` control steps, the camera is rendered only
 then): the front image, proprioception and the boxes the variant sees (the detector's top
 target and place boxes, or the ground truth for -gt-bb) give the mixture; the arm's action is
-the mixture's mode, the gripper's is close (+1) or open (-1) by `_closes` (for mosaic-cod both
+the mixture's mode, the gripper's is close (+1) or open (-1) by `_gripper` (for mosaic-cod both
 one-time events, the grasp and the release, drawn from the mixture's mass above 0, the release
-only once the object is lifted `release_lift` above the grasp and then latched; for the one-module variants more than half that mass), repeated until the next
-policy step; the enable signal picks the module. The skill is done once the placing module has
+only once the end effector has risen `release_lift` above the grasp, and then latched; for the
+one-module variants more than half that mass), repeated until the next policy step; the enable signal picks the module. The skill is done once the placing module has
 held the gripper open for `RELEASE_STEPS` policy steps.
 The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
 where training ran) unless one is given. With `frames` set to a list, every policy step appends
@@ -95,21 +95,28 @@ class LearnedPolicy:
         with torch.inference_mode():
             params = self.net(tensor, self.tokens, boxes, proprio, torch.tensor([self.enable.placing]))
         action = mixture.mode(params)[0].numpy().astype(np.float64)
-        eef_z = float(observation["robot0_eef_pos"][2])
-        if self.grasp_z is not None:
-            self.lifted = max(self.lifted, eef_z - self.grasp_z)
-        action[-1] = 1.0 if self._closes(float(mixture.mass_above(params)[0, -1])) else -1.0
         was_placing = self.enable.placing
-        self.enable.update(action)
-        if self.enable.placing and self.grasp_z is None:
-            self.grasp_z = eef_z
-        self.released = self.released + 1 if was_placing and action[-1] < 0 else 0
-        self.done = self.released >= RELEASE_STEPS
+        action[-1] = self._gripper(float(mixture.mass_above(params)[0, -1]), float(observation["robot0_eef_pos"][2]))
         self.compute_seconds += time.perf_counter() - start
         self.compute_steps += 1
         if self.frames is not None:
             self.frames.append(self._annotated(image, was_placing))
         return action
+
+    def _gripper(self, mass_above: float, eef_z: float) -> float:
+        """This policy step's gripper command (+1 close, -1 open) from the mixture's mass on closing
+        and the end effector's height; updates the lift since the grasp, the enable signal and
+        whether the skill is done."""
+        if self.grasp_z is not None:
+            self.lifted = max(self.lifted, eef_z - self.grasp_z)
+        command = 1.0 if self._closes(mass_above) else -1.0
+        was_placing = self.enable.placing
+        self.enable.update([command])
+        if self.enable.placing and self.grasp_z is None:
+            self.grasp_z = eef_z
+        self.released = self.released + 1 if was_placing and command < 0 else 0
+        self.done = self.released >= RELEASE_STEPS
+        return command
 
     def _closes(self, mass_above: float) -> bool:
         """The gripper command from the mixture's mass on closing. For mosaic-cod the grasp and the
