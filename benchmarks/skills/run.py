@@ -105,9 +105,10 @@ def run(args) -> Path:
     variant = config.get("model", {}).get("variant", "scripted expert")
     lift = RELEASE_LIFT if args.release_lift is None else args.release_lift
     name = "scripted" if args.policy == "scripted" else Path(args.policy).name
-    if draws_release(variant) and lift != RELEASE_LIFT:
+    held = draws_release(variant)
+    if held and lift != RELEASE_LIFT:
         name += f"-lift{lift:g}"
-    result.update(release_lift=lift if draws_release(variant) else None)
+    result.update(release_lift=lift if held else None)
     result.update(policy=str(args.policy), variant=variant,
                   env=args.env, cubes=cubes if args.env == "blocks" else None, seed=args.seed,
                   command=f"python benchmarks/skills/run.py {' '.join(sys.argv[1:])}",
