@@ -163,7 +163,8 @@ def _lmcut(states, n_real, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_p
         ext[:states.shape[1]] = states[s]
         ext[init_fact >> 6] |= np.uint64(1) << np.uint64(init_fact & 63)
         remaining[:] = cost
-        zero_achievers[:] = base_zero_achievers
+        if border_detection:
+            zero_achievers[:] = base_zero_achievers
         h = 0
         explore(ext, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_ptr, pre_of_idx, remaining,
                 no_goal, 0, False, fact_cost, op_value, supporter, achiever, heap_keys, heap_vals)
@@ -217,7 +218,7 @@ def _lmcut(states, n_real, n_facts, pre_ptr, pre_idx, add_ptr, add_idx, pre_of_p
                 o = cut[i]
                 remaining[o] -= m
                 in_cut[o] = False
-                if remaining[o] == 0:
+                if border_detection and remaining[o] == 0:
                     for k in range(add_ptr[o], add_ptr[o + 1]):
                         zero_achievers[add_idx[k]] += 1
             h += m
