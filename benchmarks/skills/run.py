@@ -155,7 +155,7 @@ def table(results_dir: Path) -> list[str]:
                   "|---|---|---|" + "---|" * len(HEADS)]
         for r in mine:
             variant = r["variant"] + (f", lift {100 * r.get('release_lift', 0):g} cm" if draws_release(r["variant"])
-                                      else "")
+                                      else "") + (f", {r['boxes']}" if r.get("boxes") else "")
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "
                          + " | ".join(cell(100 * r[k], 100 * r[k + '_std']) for k in COLUMNS) + " |")
