@@ -12,6 +12,7 @@ and search time per problem, per size and planner, and the speed ratios.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import os
 import platform
@@ -179,6 +180,8 @@ def main():
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
     ap.add_argument("--table-only", action="store_true", help="rewrite the table from runs.jsonl")
     args = ap.parse_args()
+    if "pyperplan" in args.planners and not args.table_only and importlib.util.find_spec("pyperplan") is None:
+        ap.error("pyperplan is not installed: pip install '.[bench]' (or --planners tamp,fast-downward)")
     if args.table_only:
         write_table(args.out / "runs.jsonl", args.out / "table.md", args)
     else:
