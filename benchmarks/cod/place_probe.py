@@ -37,9 +37,11 @@ def probe_episode(model, seed: int) -> dict:
 
 def summary_rows(episodes: list[dict]) -> list[str]:
     """The Markdown table of `episodes` grouped by place kind."""
+    from perception.cod.train import command_parts
+
     lines = ["| place | episodes | place IoU | false positives / frames | command read right |", "|---|---|---|---|---|"]
     for kind in ("cube", "slot"):
-        mine = [e for e in episodes if e["variation"].endswith("/slot") == (kind == "slot")]
+        mine = [e for e in episodes if (command_parts(e["variation"])[1] == "slot") == (kind == "slot")]
         if mine:
             lines.append(f"| {kind} | {len(mine)} | {np.mean([e['place_iou'] for e in mine]):.3f} | "
                          f"{sum(e['false_positives'] for e in mine)} / {sum(e['frames'] for e in mine)} | "

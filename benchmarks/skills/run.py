@@ -145,7 +145,9 @@ def table(results_dir: Path) -> list[str]:
              "variation). Every rollout is a fresh scene (seeds unseen in training) and a fresh Panda "
              "demonstration. Our rows come from `benchmarks/skills/run.py`; each row's command is listed below "
              "its table. \"lift\": how far a mosaic-cod policy's end effector rises after the grasp before it "
-             "may draw the release (`--release-lift`; 0 cm in the runs made before the hold existed).", ""]
+             "may draw the release (`--release-lift`; 0 cm in the runs made before the hold existed). \"boxes of "
+             "...\": the detector a row's policy was fed, where the shipped one has replaced it since (a label "
+             "written into that row's JSON then, not by this script).", ""]
     for env in THESIS:
         mine = [r for r in runs if r["env"] == env]
         if not mine:
