@@ -401,6 +401,20 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     capsys.readouterr()
     written = json.loads((tmp_path / "r" / "config.json").read_text())
     assert (written["env"], written["init_from_env"]) == ("blocks", "pick-place")
+    # a baseline on another variant's backbone: those weights (at a negligible rate), fresh control modules
+    base = [*common[:-2], "--out", str(tmp_path / "s")]
+    assert main(["train-policy", "--variant", "mosaic", *base, "--backbone-from", str(tmp_path / "p"),
+                 "--init-from", str(tmp_path / "p")]) == 2
+    assert "--backbone-from starts fresh control modules: not with --init-from or --modules" in capsys.readouterr().err
+    assert main(["train-policy", "--variant", "mosaic", *base, "--backbone-from", str(tmp_path / "p"),
+                 "--lr", "1e-9", "--seed", "1"]) == 0  # another seed: a fresh backbone would differ from p's
+    capsys.readouterr()
+    s_net, s_config = load_policy(tmp_path / "s", "blocks")
+    assert (s_config["model"]["variant"], s_config["backbone_from"], s_config["backbone_from_variant"]) == \
+        ("mosaic", str(tmp_path / "p"), "mosaic-cod-gt-bb")
+    p_backbone = p_net.backbone.state_dict()
+    assert all(torch.allclose(v, p_backbone[k], atol=1e-6) for k, v in s_net.backbone.state_dict().items())
+    assert list(s_net.control) == ["control"]
     # the checkpoint as a skill policy: eval-skill's JSON
     assert main(["eval-skill", "--policy", str(tmp_path / "p"), "--env", "blocks", "--variations", "1",
                  "--episodes", "1", "--repeats", "1", "--json", "--video", str(tmp_path / "videos")]) == 0

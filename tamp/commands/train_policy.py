@@ -41,6 +41,11 @@ def add_parser(sub) -> None:
                    help="start from this policy's weights (same --variant and --action-repeat; trained on "
                         "either env), with a new schedule: to train on for more epochs, on more data, or "
                         "from the other env's policy")
+    p.add_argument("--backbone-from", type=Path, default=None, metavar="DIR",
+                   help="start the backbone (frame encoder, attention layers, read-out) from this policy of "
+                        "any variant, with its architecture; the control modules start fresh and the whole "
+                        "network trains: a baseline from the same visual features (not with --init-from or "
+                        "--modules)")
     p.add_argument("--modules", default="", metavar="NAMES",
                    help="train only these control modules of the --init-from policy (comma-separated: reach, "
                         "place for mosaic-cod, control for the others), its backbone and other modules frozen: "
@@ -61,7 +66,15 @@ def run(args) -> int:
     from tamp import __version__
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat)
-    start = None
+    start = backbone = None
+    if args.backbone_from is not None:  # checked before any rendering
+        from dataclasses import replace
+
+        from skills.policy.occp.checkpoint import load_policy
+        if args.init_from is not None or args.modules:
+            raise UsageError("--backbone-from starts fresh control modules: not with --init-from or --modules")
+        backbone, backbone_config = load_policy(args.backbone_from)
+        model_cfg = replace(backbone.config, variant=args.variant, action_repeat=args.action_repeat)
     if args.init_from is not None:  # checked before any rendering
         from skills.policy.occp.checkpoint import boxes_differ_only, fed_other_boxes, load_policy
         start, start_config = load_policy(args.init_from)
@@ -120,8 +133,11 @@ def run(args) -> int:
                          "agent_episodes": int(len(set(steps.episode))), "demonstrations": int(len(steps.demos)),
                          "variations": int(len(set(steps.variation)))},
                 **({"init_from": str(args.init_from), "init_from_env": start_config.get("env")}
-                   if start is not None else {})}
-    summary = train(steps, boxes, model_cfg, cfg, args.out, metadata, resume=not args.no_resume, start=start)
+                   if start is not None else {}),
+                **({"backbone_from": str(args.backbone_from), "backbone_from_env": backbone_config.get("env"),
+                    "backbone_from_variant": backbone.config.variant} if backbone is not None else {})}
+    summary = train(steps, boxes, model_cfg, cfg, args.out, metadata, resume=not args.no_resume, start=start,
+                    backbone=backbone)
     print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
           f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
     return SUCCESS

@@ -26,9 +26,12 @@ from skills.policy.occp.model import PolicyNet
 
 
 def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: PolicyTrainConfig, out_dir: Path,
-          metadata: dict, resume: bool = True, progress: bool = True, start: PolicyNet | None = None) -> dict:
+          metadata: dict, resume: bool = True, progress: bool = True, start: PolicyNet | None = None,
+          backbone: PolicyNet | None = None) -> dict:
     """Train on `steps` with input `boxes`, writing the best model to `out_dir`; returns the summary.
-    `start` (a policy of `model_cfg`) gives the initial weights; a resumed state overrides them.
+    `start` (a policy of `model_cfg`) gives the initial weights, or `backbone` (a policy of any
+    variant with `model_cfg`'s backbone shapes) those of the backbone alone, the control modules
+    fresh; a resumed state overrides them.
     ValueError for `cfg.modules` without `start` or naming a module the variant does not have."""
     from tqdm import tqdm
 
@@ -40,6 +43,8 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     model = PolicyNet(model_cfg)
     if start is not None:
         model.load_state_dict(start.state_dict())
+    elif backbone is not None:
+        model.backbone.load_state_dict(backbone.backbone.state_dict())
     train_idx, val_idx = split_episodes(steps, cfg)
     if not cfg.modules:  # a refit (`modules`) keeps the statistics the start policy was trained with
         model.standardise_inputs(torch.from_numpy(np.nan_to_num(boxes[train_idx], nan=0.0)),
