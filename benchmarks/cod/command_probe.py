@@ -42,8 +42,8 @@ def accuracy(model, clips: np.ndarray, variations) -> tuple[float, float]:
     model.eval()
     with torch.no_grad():
         embedding = torch.cat([model.embed_demo(clip_tensor(clips[i:i + 64])) for i in range(0, len(clips), 64)])
-        return ((model.aux_pick(embedding).argmax(1) == picks).float().mean().item(),
-                (model.aux_place(embedding).argmax(1) == places).float().mean().item())
+        read_picks, read_places = model.read_command(embedding)
+        return (read_picks == picks).float().mean().item(), (read_places == places).float().mean().item()
 
 
 def main() -> None:

@@ -28,20 +28,19 @@ def probe_episode(model, seed: int) -> dict:
     sample, place = samples[0], result["target-place"]
     with torch.no_grad():
         embedding = model.embed_demo(clip_tensor(sample["demo"][None]))
-        read = (model.config.picks[int(model.aux_pick(embedding).argmax(1))],
-                model.config.places[int(model.aux_place(embedding).argmax(1))])
-    return {"variation": sample["variation"], "place_iou": place["iou_avg"], "frames": place["frames"],
+        read_pick, read_place = model.read_command(embedding)
+    command = command_parts(sample["variation"])
+    return {"variation": sample["variation"], "kind": "slot" if command[1] == "slot" else "cube",
+            "place_iou": place["iou_avg"], "frames": place["frames"],
             "false_positives": place["false_positives_reaching"] + place["false_positives_placing"],
-            "read_right": read == command_parts(sample["variation"])}
+            "read_right": (model.config.picks[int(read_pick)], model.config.places[int(read_place)]) == command}
 
 
 def summary_rows(episodes: list[dict]) -> list[str]:
     """The Markdown table of `episodes` grouped by place kind."""
-    from perception.cod.train import command_parts
-
     lines = ["| place | episodes | place IoU | false positives / frames | command read right |", "|---|---|---|---|---|"]
     for kind in ("cube", "slot"):
-        mine = [e for e in episodes if (command_parts(e["variation"])[1] == "slot") == (kind == "slot")]
+        mine = [e for e in episodes if e["kind"] == kind]
         if mine:
             lines.append(f"| {kind} | {len(mine)} | {np.mean([e['place_iou'] for e in mine]):.3f} | "
                          f"{sum(e['false_positives'] for e in mine)} / {sum(e['frames'] for e in mine)} | "

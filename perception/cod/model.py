@@ -137,6 +137,11 @@ class ConditionedDetector(nn.Module):
         return (nn.functional.cross_entropy(self.aux_pick(embedding), picks)
                 + nn.functional.cross_entropy(self.aux_place(embedding), places))
 
+    def read_command(self, embedding: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """The (pick, place) indices into config.picks / config.places that the command heads name
+        for demonstration embeddings (D, E)."""
+        return self.aux_pick(embedding).argmax(1), self.aux_place(embedding).argmax(1)
+
     def features(self, images: torch.Tensor, embedding: torch.Tensor) -> torch.Tensor:
         """The FiLM-conditioned feature map of normalised images (B, 3, H, W), one embedding row each."""
         film = [layer(embedding).chunk(2, dim=1) for layer in self.film]

@@ -61,6 +61,7 @@ def run(args) -> int:
 
     from perception.cod.data import check_datasets
     from skills.policy.occp import data
+    from skills.policy.occp.checkpoint import load_policy
     from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
     from skills.policy.occp.train import train
     from tamp import __version__
@@ -70,13 +71,12 @@ def run(args) -> int:
     if args.backbone_from is not None:  # checked before any rendering
         from dataclasses import replace
 
-        from skills.policy.occp.checkpoint import load_policy
         if args.init_from is not None or args.modules:
             raise UsageError("--backbone-from starts fresh control modules: not with --init-from or --modules")
         backbone, backbone_config = load_policy(args.backbone_from)
         model_cfg = replace(backbone.config, variant=args.variant, action_repeat=args.action_repeat)
     if args.init_from is not None:  # checked before any rendering
-        from skills.policy.occp.checkpoint import boxes_differ_only, fed_other_boxes, load_policy
+        from skills.policy.occp.checkpoint import boxes_differ_only, fed_other_boxes
         start, start_config = load_policy(args.init_from)
         theirs = (start.config.variant, start.config.action_repeat)
         if args.modules and boxes_differ_only(start.config, model_cfg):
