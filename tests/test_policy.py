@@ -316,6 +316,8 @@ def test_the_embedding_feed_scores_what_the_frame_feed_scores_and_refits_a_one_m
     (["--variant", "mosaic-cod-gt-bb", "--env", "pick-place"], 36, "a blocks dataset, not pick-place"),
     (["--variant", "mosaic-cod-gt-bb", "--cod", "{tmp}/none"], 2, "sees no detector boxes: --cod is for the others"),
     (["--variant", "mosaic-cod-gt-bb", "--modules", "place"], 2, "--modules trains some modules of a trained policy"),
+    (["--variant", "mosaic-p", "--place-box", "held"], 2, "sees no detector boxes: --place-box is for the others"),
+    (["--variant", "mosaic-cod-gt-bb", "--only-boxed-places"], 2, "--only-boxed-places is for the others"),
 ])
 def test_train_policy_bad_input_is_one_line_before_any_rendering(tmp_path, capsys, argv, code, message):
     from tamp.cli import main
@@ -656,3 +658,76 @@ def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
     assert not any(policy._closes(1.0) for _ in range(100))
     policy.c = PolicyConfig(variant="mosaic-ctod")  # one module: thresholded, never latched
     assert [policy._closes(m) for m in (0.2, 0.49, 0.51)] == [False, False, True]
+
+
+def test_the_held_place_box_is_the_most_confident_before_the_grasp_and_kept_after(monkeypatch):
+    import skills.policy.learned as learned
+    from skills.policy.occp.boxes import HeldPlaceBox
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.enable import EnableSignal
+
+    frames = iter([  # (target, place) boxes and scores of four frames, the grasp before the third
+        ([0.1, 0.1, 0.2, 0.2], [0.5, 0.5, 0.6, 0.6], 0.7),
+        ([0.1, 0.1, 0.2, 0.2], [0.3, 0.3, 0.4, 0.4], 0.9),
+        ([0.1, 0.2, 0.2, 0.3], [0.7, 0.7, 0.8, 0.8], 0.99),  # placing: ignored however confident
+        ([0.1, 0.3, 0.2, 0.4], [np.nan] * 4, 0.0)])
+
+    def scored(detector, image, embedding):
+        target, place, score = next(frames)
+        return np.array([target, place], np.float32), np.array([0.8, score], np.float32)
+
+    monkeypatch.setattr(learned, "scored_boxes", scored)
+
+    def policy(rule):
+        p = object.__new__(learned.LearnedPolicy)
+        p.c, p.detector, p.embedding, p.enable = PolicyConfig(variant="mosaic-cod-p"), object(), None, EnableSignal()
+        p.place_box, p.held_place = rule, HeldPlaceBox()
+        return p
+
+    held, image = policy("held"), np.zeros((8, 8, 3), np.uint8)
+    fed = [held._boxes(image) for _ in range(2)]
+    held.enable.update([1])  # the grasp: the placing module acts from now on
+    fed += [held._boxes(image) for _ in range(2)]
+    np.testing.assert_allclose([f[1] for f in fed], [[0.5, 0.5, 0.6, 0.6]] + [[0.3, 0.3, 0.4, 0.4]] * 3)
+    np.testing.assert_allclose(fed[3][0], [0.1, 0.3, 0.2, 0.4])  # the target box stays the frame's own
+    frames = iter([([0.1, 0.1, 0.2, 0.2], [0.5, 0.5, 0.6, 0.6], 0.7), ([0.1, 0.1, 0.2, 0.2], [0.3, 0.3, 0.4, 0.4], 0.2)])
+    each = policy("each-step")
+    np.testing.assert_allclose([each._boxes(image)[1] for _ in range(2)], [[0.5, 0.5, 0.6, 0.6], [0.3, 0.3, 0.4, 0.4]])
+
+
+def test_training_holds_the_place_box_as_the_policy_does_episode_by_episode_in_step_order():
+    from types import SimpleNamespace
+
+    from skills.policy.occp.boxes import HeldPlaceBox, held_place_boxes
+
+    rng = np.random.default_rng(0)
+    episode, step = np.repeat([3, 7], 6), np.tile(np.arange(0, 24, 4), 2)
+    placing = np.tile([False, False, False, True, True, True], 2)
+    boxes, scores = rng.random((12, 4)).astype(np.float32), rng.random(12).astype(np.float32)
+    expected = np.empty_like(boxes)
+    for e in (3, 7):  # the policy's incremental rule, one skill per episode
+        hold = HeldPlaceBox()
+        for i in np.flatnonzero(episode == e):
+            expected[i] = hold(boxes[i], scores[i], placing[i])
+    order = rng.permutation(12)  # the samples of a dataset need not come in episode and step order
+    steps = SimpleNamespace(episode=episode[order], step=step[order], placing=placing[order])
+    np.testing.assert_array_equal(held_place_boxes(boxes[order], scores[order], steps), expected[order])
+    best = [int(np.argmax(np.where(~placing & (episode == e), scores, -1))) for e in (3, 7)]
+    np.testing.assert_array_equal(expected[[5, 11]], boxes[best])  # the last placing sample: the best before
+
+
+def test_only_placing_samples_whose_place_box_misses_the_experts_place_are_off_place():
+    from types import SimpleNamespace
+
+    from skills.policy.occp.boxes import off_place
+
+    truth = np.array([[0.2, 0.2, 0.3, 0.3]] * 5, np.float32)
+    steps = SimpleNamespace(placing=np.array([False, True, True, True, True]),
+                            boxes=np.stack([np.zeros_like(truth), truth], 1))
+    fed = np.stack([np.zeros_like(truth), np.array([
+        [0.6, 0.6, 0.7, 0.7],      # reaching: never off, wherever its place box is
+        [0.21, 0.2, 0.31, 0.3],    # IoU 0.82: on the place
+        [0.25, 0.2, 0.35, 0.3],    # IoU 1/3: another place
+        [np.nan] * 4,              # no place box
+        [0.6, 0.6, 0.7, 0.7]], np.float32)], 1)
+    np.testing.assert_array_equal(off_place(steps, fed), [False, False, True, True, True])

@@ -44,7 +44,7 @@ THESIS_TASK = {"pick-place": "Pick-Place", "blocks": "Stack-Block"}
 
 
 def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list[str], episodes: int,
-                  repeats: int, seed: int, release_lift: float | None = None) -> dict:
+                  repeats: int, seed: int, release_lift: float | None = None, place_box: str | None = None) -> dict:
     """`evaluate_skill` on some of the variations, in this process (one thread)."""
     import torch
 
@@ -57,6 +57,7 @@ def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list
     context = plugin_context(argparse.Namespace(seed=seed), Path(policy))
     if release_lift is not None:
         context["release_lift"] = release_lift
+    context["place_box"] = place_box
     made = make_policy("scripted") if policy == "scripted" else make_policy("occp", context)
     env = make_env(env_name, robot="ur5e", **({"cubes": cubes} if env_name == "blocks" else {}))
     try:
@@ -98,7 +99,7 @@ def run(args) -> Path:
         parts = list(pool.map(evaluate_part, [args.policy] * len(chunks), [args.env] * len(chunks),
                               [list(c) for c in chunks], [cubes] * len(chunks), [args.episodes] * len(chunks),
                               [args.repeats] * len(chunks), [args.seed] * len(chunks),
-                              [args.release_lift] * len(chunks)))
+                              [args.release_lift] * len(chunks), [args.place_box] * len(chunks)))
     result = merge(parts)
     from skills.policy.learned import RELEASE_LIFT
 
@@ -108,7 +109,10 @@ def run(args) -> Path:
     held = draws_release(variant)
     if held and lift != RELEASE_LIFT:
         name += f"-lift{lift:g}"
-    result.update(release_lift=lift if held else None)
+    place_box = args.place_box or config.get("place_box", "each-step")
+    if args.place_box and args.place_box != config.get("place_box", "each-step"):
+        name += f"-{args.place_box}-place-box"
+    result.update(release_lift=lift if held else None, place_box=place_box if config.get("cod") else None)
     result.update(policy=str(args.policy), variant=variant,
                   env=args.env, cubes=cubes if args.env == "blocks" else None, seed=args.seed,
                   command=f"python benchmarks/skills/run.py {' '.join(sys.argv[1:])}",
@@ -157,7 +161,8 @@ def table(results_dir: Path) -> list[str]:
                   "|---|---|---|" + "---|" * len(HEADS)]
         for r in mine:
             variant = r["variant"] + (f", lift {100 * r.get('release_lift', 0):g} cm" if draws_release(r["variant"])
-                                      else "") + (f", {r['boxes']}" if r.get("boxes") else "")
+                                      else "") + (f", {r['boxes']}" if r.get("boxes") else "") \
+                + (f", {r['place_box']} place box" if r.get("place_box") == "held" else "")
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "
                          + " | ".join(cell(100 * r[k], 100 * r[k + '_std']) for k in COLUMNS) + " |")
@@ -175,6 +180,8 @@ def table(results_dir: Path) -> list[str]:
 
 
 def main() -> None:
+    from skills.policy.occp.boxes import PLACE_BOX_RULES
+
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--policy", help="checkpoint folder or 'scripted'")
     ap.add_argument("--env", choices=list(THESIS))
@@ -189,6 +196,9 @@ def main() -> None:
     ap.add_argument("--release-lift", type=float, default=None,
                     help="metres a learned mosaic-cod policy's end effector rises after the grasp before it may release "
                          "(default: skills.policy.learned.RELEASE_LIFT; 0: no hold)")
+    ap.add_argument("--place-box", choices=PLACE_BOX_RULES, default=None,
+                    help="which detector place box a learned policy is fed (skills.policy.occp.boxes; default: the "
+                         "rule it was trained with)")
     args = ap.parse_args()
     if not args.table_only:
         if not (args.policy and args.env):

@@ -55,11 +55,16 @@ class ClassScore:
 
 def top_boxes(detection: dict, classes) -> dict[str, np.ndarray]:
     """Class name -> the top-scoring box of that class in a torchvision detection dict."""
+    return {name: box for name, (box, _) in top_detections(detection, classes).items()}
+
+
+def top_detections(detection: dict, classes) -> dict[str, tuple[np.ndarray, float]]:
+    """Class name -> (box, score) of the top-scoring detection of that class."""
     out = {}
     for box, label, score in zip(detection["boxes"], detection["labels"], detection["scores"]):
         name = classes[int(label) - 1]
         if name not in out:  # detections come sorted by score
-            out[name] = box.numpy()
+            out[name] = (box.numpy(), float(score))
     return out
 
 

@@ -31,7 +31,8 @@ def _learned(context):
     from skills.policy.learned import RELEASE_LIFT, LearnedPolicy
 
     return LearnedPolicy(context.get("model"), context.get("demonstration"),
-                         release_lift=context.get("release_lift", RELEASE_LIFT))
+                         release_lift=context.get("release_lift", RELEASE_LIFT),
+                         place_box=context.get("place_box"))
 
 
 POLICIES: dict[str, Callable] = {

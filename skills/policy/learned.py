@@ -14,7 +14,9 @@ held the gripper open for `RELEASE_STEPS` policy steps.
 The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
 where training ran) unless one is given. With `frames` set to a list, every policy step appends
 the image it saw (scaled to `VIDEO_SIZE`) with the boxes it was fed and the active module drawn;
-`reset` empties it.
+`reset` empties it. The detector's place box follows the rule the checkpoint was trained with
+(its `place_box` entry, "each-step" where it has none; `skills.policy.occp.boxes`) unless one is
+given.
 """
 from __future__ import annotations
 
@@ -26,7 +28,7 @@ import numpy as np
 import torch
 
 from skills.policy import mixture
-from skills.policy.occp.boxes import detected_boxes
+from skills.policy.occp.boxes import PLACE_BOX_RULES, HeldPlaceBox, scored_boxes
 from skills.policy.occp.data import PROPRIO_KEYS
 from skills.policy.occp.enable import EnableSignal
 
@@ -41,7 +43,7 @@ class LearnedPolicy:
     name = "occp"
 
     def __init__(self, model: str | Path | None = None, demonstration=None, detector: str | Path | None = None,
-                 release_lift: float = RELEASE_LIFT):
+                 release_lift: float = RELEASE_LIFT, place_box: str | None = None):
         from skills.policy.occp.checkpoint import load_policy
 
         self.net, self.config = load_policy(model or DEFAULT_MODEL)
@@ -52,6 +54,9 @@ class LearnedPolicy:
             self.detector, _ = load_detector(detector or self.config.get("cod"), self.config["env"])
         self.demonstration = demonstration
         self.release_lift = release_lift
+        self.place_box = place_box or self.config.get("place_box", "each-step")
+        if self.place_box not in PLACE_BOX_RULES:
+            raise ValueError(f"unknown place box rule {self.place_box!r} (choose from {', '.join(PLACE_BOX_RULES)})")
         self.compute_seconds, self.compute_steps = 0.0, 0  # detector + policy time per policy step
         self.frames: list | None = None
 
@@ -71,6 +76,7 @@ class LearnedPolicy:
         self.grasp_z, self.lifted = None, 0.0  # the end effector's height at the grasp, its rise since
         self.done = False
         self.last_boxes = np.full((2, 4), np.nan, np.float32)
+        self.held_place = HeldPlaceBox()
         if self.frames is not None:
             self.frames = []  # one skill's frames (a rollout retried after a simulator abort starts again)
 
@@ -158,4 +164,7 @@ class LearnedPolicy:
             return (self.env.ground_truth_boxes("front")[rows] / image.shape[0]).astype(np.float32)
         if self.detector is None:
             return np.full((2, 4), np.nan, np.float32)
-        return detected_boxes(self.detector, image, self.embedding)
+        boxes, scores = scored_boxes(self.detector, image, self.embedding)
+        if self.place_box == "held":
+            boxes[1] = self.held_place(boxes[1], scores[1], self.enable.placing)
+        return boxes

@@ -8,6 +8,7 @@ from tamp.exitcodes import SUCCESS
 
 
 def add_parser(sub) -> None:
+    from skills.policy.occp.boxes import PLACE_BOX_RULES
     from skills.policy.occp.config import VARIANTS, PolicyConfig, PolicyTrainConfig
     from skills.sim import ENVS
 
@@ -24,6 +25,12 @@ def add_parser(sub) -> None:
                    help="agent and demonstrator datasets (tamp collect, --no-render is enough)")
     p.add_argument("--cod", type=Path, default=None, metavar="DIR",
                    help="the detector whose boxes the policy is fed (required unless -gt-bb or mosaic)")
+    p.add_argument("--place-box", choices=PLACE_BOX_RULES, default="each-step",
+                   help="the detector's place box the policy is fed, in training and then at test: that of each "
+                        "frame, or the most confident one before the grasp, held from the grasp on")
+    p.add_argument("--only-boxed-places", action="store_true",
+                   help="leave out the placing samples whose detector place box is not on the place the expert "
+                        "took (IoU <= 0.5 with its ground truth; on a free slot the expert's is one at random)")
     p.add_argument("--out", type=output_folder, required=True, help="checkpoint folder")
     p.add_argument("--action-repeat", type=positive(int), default=d.action_repeat,
                    help="control steps per policy step (20 Hz control / repeat = the policy's rate)")
@@ -57,6 +64,7 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    import numpy as np
     from tqdm import tqdm
 
     from perception.cod.data import check_datasets
@@ -97,6 +105,9 @@ def run(args) -> int:
         raise UsageError(f"--variant {args.variant} is fed the detector's boxes: give --cod DIR")
     if not needs_detector and args.cod is not None:
         raise UsageError(f"--variant {args.variant} sees no detector boxes: --cod is for the others")
+    if not needs_detector and (args.place_box != "each-step" or args.only_boxed_places):
+        option = "--place-box" if args.place_box != "each-step" else "--only-boxed-places"
+        raise UsageError(f"--variant {args.variant} sees no detector boxes: {option} is for the others")
     detector = None
     if needs_detector:  # checked before any rendering
         from perception.cod.checkpoint import load_detector
@@ -119,17 +130,26 @@ def run(args) -> int:
     if detector is not None:
         with tqdm(total=len(steps), desc="detector boxes", unit="frame") as bar:
             from skills.policy.occp.boxes import detector_boxes
-            boxes = detector_boxes(steps, detector, progress=bar.update)
+            boxes = detector_boxes(steps, detector, progress=bar.update, place_box=args.place_box)
     rendered = len(steps)
     if model_cfg.base == "mosaic-cod":
         steps, boxes = data.grasp_for_both_modules(steps, boxes)
-    print(f"{rendered} samples of {len(set(steps.episode))} episodes ({len(steps) - rendered} grasp-phase samples "
+    grasp_copies, dropped = len(steps) - rendered, 0
+    if args.only_boxed_places:
+        from skills.policy.occp.boxes import off_place
+        keep = np.flatnonzero(~off_place(steps, boxes))
+        dropped = len(steps) - len(keep)
+        steps, boxes = steps.take(keep, steps.placing[keep]), boxes[keep]
+        print(f"{dropped} placing samples left out: their place box is not on the expert's place")
+    print(f"{rendered} samples of {len(set(steps.episode))} episodes ({grasp_copies} grasp-phase samples "
           f"also for the reaching module), {len(steps.demos)} demonstrations, {len(set(steps.variation))} variations")
     cfg = PolicyTrainConfig(epochs=args.epochs, lr=args.lr, demos_per_batch=args.batch_demos,
                             holdout_variations=holdout, seed=args.seed, modules=modules)
     metadata = {"env": args.env, "code_version": __version__, "cod": str(args.cod) if detector is not None else None,
+                **({"place_box": args.place_box} if detector is not None else {}),
                 "data": {"datasets": [str(p) for p in args.data], "samples": rendered,
-                         "grasp_samples_for_both_modules": len(steps) - rendered,
+                         **({"placing_samples_off_place_left_out": dropped} if args.only_boxed_places else {}),
+                         "grasp_samples_for_both_modules": grasp_copies,
                          "agent_episodes": int(len(set(steps.episode))), "demonstrations": int(len(steps.demos)),
                          "variations": int(len(set(steps.variation)))},
                 **({"init_from": str(args.init_from), "init_from_env": start_config.get("env")}

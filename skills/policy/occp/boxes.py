@@ -1,30 +1,51 @@
 """The boxes a policy variant is fed: the ground truth (-gt-bb) or the detector's top `target` and
 `target-place` boxes, normalised to the image size; NaN where there is none (the trainer and the
-policy feed zeros)."""
+policy feed zeros). The detector's place box follows one of `PLACE_BOX_RULES`, the same in
+training and at test: "each-step", the box of every frame; "held" (`HeldPlaceBox`), the most
+confident one of the frames seen while the reaching module acts, kept from the grasp on (the place
+does not move during a skill, and the arm carrying the object passes in front of it)."""
 from __future__ import annotations
 
 import numpy as np
 import torch
 
 BOX_CLASSES = ("target", "target-place")
+PLACE_BOX_RULES = ("each-step", "held")
 
 
-def detected_boxes(detector, image: np.ndarray, embedding: torch.Tensor) -> np.ndarray:
-    """(2, 4) [target, place] of one (S, S, 3) uint8 frame, from the detector conditioned on
-    `embedding` (its demonstration's, made once per skill)."""
-    from perception.cod.evaluate import top_boxes
+class HeldPlaceBox:
+    """One skill's held place box: call it with each frame's detected place box, its score and
+    whether the placing module acts; it returns the box to feed."""
+
+    def __init__(self):
+        self.box, self.score = np.full(4, np.nan, np.float32), 0.0
+
+    def __call__(self, box: np.ndarray, score: float, placing: bool) -> np.ndarray:
+        if not placing and score > self.score:
+            self.box, self.score = np.array(box, np.float32), float(score)
+        return self.box
+
+
+def scored_boxes(detector, image: np.ndarray, embedding: torch.Tensor) -> tuple[np.ndarray, np.ndarray]:
+    """(2, 4) [target, place] boxes of one (S, S, 3) uint8 frame, from the detector conditioned on
+    `embedding` (its demonstration's, made once per skill), and their (2,) scores (0 where none)."""
+    from perception.cod.evaluate import top_detections
 
     tensor = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1)[None].float() / 255
     with torch.inference_mode():
-        top = top_boxes(detector.detect(tensor, embedding)[0], detector.config.classes)
-    return np.stack([top.get(name, np.full(4, np.nan)) for name in BOX_CLASSES]).astype(np.float32) / image.shape[0]
+        top = top_detections(detector.detect(tensor, embedding)[0], detector.config.classes)
+    none = (np.full(4, np.nan), 0.0)
+    boxes = np.stack([top.get(name, none)[0] for name in BOX_CLASSES]).astype(np.float32) / image.shape[0]
+    return boxes, np.array([top.get(name, none)[1] for name in BOX_CLASSES], np.float32)
 
 
-def detector_boxes(steps, detector, progress=None) -> np.ndarray:
+def detector_boxes(steps, detector, progress=None, place_box: str = "each-step") -> np.ndarray:
     """(N, 2, 4) detected boxes of every sample of `steps`, the detector conditioned on one
-    demonstration of the sample's variation (the first; embedded once per variation)."""
+    demonstration of the sample's variation (the first; embedded once per variation), the place
+    box by the rule `place_box`."""
     embeddings = {}
     out = np.full((len(steps), 2, 4), np.nan, np.float32)
+    scores = np.zeros((len(steps), 2), np.float32)
     for i, (image, variation) in enumerate(zip(steps.images, steps.variation)):
         if variation not in embeddings:
             demos = np.flatnonzero(steps.demo_variation == variation)
@@ -35,7 +56,35 @@ def detector_boxes(steps, detector, progress=None) -> np.ndarray:
             with torch.inference_mode():
                 embeddings[variation] = detector.embed_demo(
                     torch.from_numpy(clip).permute(0, 3, 1, 2)[None].float() / 255)[0]
-        out[i] = detected_boxes(detector, image, embeddings[variation])
+        out[i], scores[i] = scored_boxes(detector, image, embeddings[variation])
         if progress:
             progress(1)
+    if place_box == "held":
+        out[:, 1] = held_place_boxes(out[:, 1], scores[:, 1], steps)
     return out
+
+
+def held_place_boxes(boxes: np.ndarray, scores: np.ndarray, steps) -> np.ndarray:
+    """(N, 4) the held place box of each sample of `steps`, from every sample's detected place box
+    (N, 4) and score (N,), episode by episode in the order of their steps."""
+    out = np.array(boxes, np.float32)
+    for episode in np.unique(steps.episode):
+        rows = np.flatnonzero(steps.episode == episode)
+        hold = HeldPlaceBox()
+        for i in rows[np.argsort(steps.step[rows], kind="stable")]:
+            out[i] = hold(boxes[i], scores[i], steps.placing[i])
+    return out
+
+
+def off_place(steps, boxes: np.ndarray, min_iou: float = 0.5) -> np.ndarray:
+    """(N,) bool: the placing samples of `steps` whose fed place box (`boxes[:, 1]`) is not on the
+    place the expert took (IoU with its ground-truth box at most `min_iou`, or no box). On a free
+    slot the expert takes one at random, which the demonstration cannot tell, so the detector
+    often boxes another free slot: such a sample's label goes elsewhere than its box says."""
+    from skills.sim.camera import box_iou
+
+    off = np.zeros(len(steps.placing), bool)
+    for i in np.flatnonzero(steps.placing):
+        fed, truth = boxes[i, 1], steps.boxes[i, 1]
+        off[i] = bool(np.isnan(fed).any() or np.isnan(truth).any() or box_iou(fed, truth) <= min_iou)
+    return off
