@@ -660,7 +660,9 @@ def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
     assert [policy._closes(m) for m in (0.2, 0.49, 0.51)] == [False, False, True]
 
 
-def test_the_held_place_box_is_the_most_confident_before_the_grasp_and_kept_after(monkeypatch):
+def test_the_held_place_box_is_the_most_confident_before_the_grasp_and_kept_after_and_truth_is_the_sims(monkeypatch):
+    from types import SimpleNamespace
+
     import skills.policy.learned as learned
     from skills.policy.occp.boxes import HeldPlaceBox
     from skills.policy.occp.config import PolicyConfig
@@ -693,6 +695,12 @@ def test_the_held_place_box_is_the_most_confident_before_the_grasp_and_kept_afte
     frames = iter([([0.1, 0.1, 0.2, 0.2], [0.5, 0.5, 0.6, 0.6], 0.7), ([0.1, 0.1, 0.2, 0.2], [0.3, 0.3, 0.4, 0.4], 0.2)])
     each = policy("each-step")
     np.testing.assert_allclose([each._boxes(image)[1] for _ in range(2)], [[0.5, 0.5, 0.6, 0.6], [0.3, 0.3, 0.4, 0.4]])
+    frames = iter([([0.1, 0.1, 0.2, 0.2], [0.5, 0.5, 0.6, 0.6], 0.7)])
+    truth = policy("truth")  # the detector's target box, the simulator's place box
+    truth.env = SimpleNamespace(object_names=lambda: ["red", "green", "slot1"],
+                                ground_truth_boxes=lambda camera: np.array([[0, 0, 1, 1], [2, 2, 4, 4], [4, 4, 8, 8]]))
+    truth.command = SimpleNamespace(pick="red", place="slot1")
+    np.testing.assert_allclose(truth._boxes(image), [[0.1, 0.1, 0.2, 0.2], [0.5, 0.5, 1.0, 1.0]])
 
 
 def test_training_holds_the_place_box_as_the_policy_does_episode_by_episode_in_step_order():

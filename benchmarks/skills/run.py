@@ -162,7 +162,7 @@ def table(results_dir: Path) -> list[str]:
         for r in mine:
             variant = r["variant"] + (f", lift {100 * r.get('release_lift', 0):g} cm" if draws_release(r["variant"])
                                       else "") + (f", {r['boxes']}" if r.get("boxes") else "") \
-                + (f", {r['place_box']} place box" if r.get("place_box") == "held" else "")
+                + (f", {r['place_box']} place box" if r.get("place_box") in ("held", "truth") else "")
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "
                          + " | ".join(cell(100 * r[k], 100 * r[k + '_std']) for k in COLUMNS) + " |")
@@ -180,7 +180,7 @@ def table(results_dir: Path) -> list[str]:
 
 
 def main() -> None:
-    from skills.policy.occp.boxes import PLACE_BOX_RULES
+    from skills.policy.occp.boxes import TEST_PLACE_BOX_RULES
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--policy", help="checkpoint folder or 'scripted'")
@@ -196,9 +196,9 @@ def main() -> None:
     ap.add_argument("--release-lift", type=float, default=None,
                     help="metres a learned mosaic-cod policy's end effector rises after the grasp before it may release "
                          "(default: skills.policy.learned.RELEASE_LIFT; 0: no hold)")
-    ap.add_argument("--place-box", choices=PLACE_BOX_RULES, default=None,
-                    help="which detector place box a learned policy is fed (skills.policy.occp.boxes; default: the "
-                         "rule it was trained with)")
+    ap.add_argument("--place-box", choices=TEST_PLACE_BOX_RULES, default=None,
+                    help="which place box a detector-fed policy is fed (skills.policy.occp.boxes; default: the rule "
+                         "it was trained with; truth: the simulator's, a diagnosis)")
     args = ap.parse_args()
     if not args.table_only:
         if not (args.policy and args.env):

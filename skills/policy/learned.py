@@ -28,7 +28,7 @@ import numpy as np
 import torch
 
 from skills.policy import mixture
-from skills.policy.occp.boxes import PLACE_BOX_RULES, HeldPlaceBox, scored_boxes
+from skills.policy.occp.boxes import TEST_PLACE_BOX_RULES, HeldPlaceBox, scored_boxes
 from skills.policy.occp.data import PROPRIO_KEYS
 from skills.policy.occp.enable import EnableSignal
 
@@ -55,8 +55,8 @@ class LearnedPolicy:
         self.demonstration = demonstration
         self.release_lift = release_lift
         self.place_box = place_box or self.config.get("place_box", "each-step")
-        if self.place_box not in PLACE_BOX_RULES:
-            raise ValueError(f"unknown place box rule {self.place_box!r} (choose from {', '.join(PLACE_BOX_RULES)})")
+        if self.place_box not in TEST_PLACE_BOX_RULES:
+            raise ValueError(f"unknown place box rule {self.place_box!r} (choose from {', '.join(TEST_PLACE_BOX_RULES)})")
         self.compute_seconds, self.compute_steps = 0.0, 0  # detector + policy time per policy step
         self.frames: list | None = None
 
@@ -159,12 +159,18 @@ class LearnedPolicy:
 
     def _boxes(self, image: np.ndarray) -> np.ndarray:
         if self.c.gt_boxes:  # the ideal system: the simulator's boxes of the command's objects
-            names = self.env.object_names()
-            rows = [names.index(self.command.pick), names.index(self.command.place)]
-            return (self.env.ground_truth_boxes("front")[rows] / image.shape[0]).astype(np.float32)
+            return self._true_boxes(image.shape[0])
         if self.detector is None:
             return np.full((2, 4), np.nan, np.float32)
         boxes, scores = scored_boxes(self.detector, image, self.embedding)
         if self.place_box == "held":
             boxes[1] = self.held_place(boxes[1], scores[1], self.enable.placing)
+        elif self.place_box == "truth":
+            boxes[1] = self._true_boxes(image.shape[0])[1]
         return boxes
+
+    def _true_boxes(self, size: int) -> np.ndarray:
+        """(2, 4) the simulator's [target, place] boxes of the command, normalised to the image size."""
+        names = self.env.object_names()
+        rows = [names.index(self.command.pick), names.index(self.command.place)]
+        return (self.env.ground_truth_boxes("front")[rows] / size).astype(np.float32)

@@ -3,14 +3,17 @@
 policy feed zeros). The detector's place box follows one of `PLACE_BOX_RULES`, the same in
 training and at test: "each-step", the box of every frame; "held" (`HeldPlaceBox`), the most
 confident one of the frames seen while the reaching module acts, kept from the grasp on (the place
-does not move during a skill, and the arm carrying the object passes in front of it)."""
+does not move during a skill, and the arm carrying the object passes in front of it). At test
+only, "truth" feeds the simulator's box of the place instead (a diagnosis: the detector's target
+box with a perfect place box)."""
 from __future__ import annotations
 
 import numpy as np
 import torch
 
 BOX_CLASSES = ("target", "target-place")
-PLACE_BOX_RULES = ("each-step", "held")
+PLACE_BOX_RULES = ("each-step", "held")  # training and test
+TEST_PLACE_BOX_RULES = PLACE_BOX_RULES + ("truth",)
 
 
 class HeldPlaceBox:
