@@ -393,6 +393,23 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     assert all(torch.equal(v, q3_net.state_dict()[k]) for k, v in det_net.state_dict().items()
                if not k.startswith("control.place."))
     common[-1] = str(tmp_path / "p")
+    # fed the detector's boxes: the held place box rule and the off-place samples left out are
+    # recorded, the policy reads its rule at test, and a refit from it keeps that rule
+    detector = ["--cod", "checkpoints/cod-blocks", "--modules", "place"]
+    assert main(["train-policy", "--variant", "mosaic-cod", *common, *detector, "--place-box", "held",
+                 "--only-boxed-places", "--out", str(tmp_path / "h")]) == 0
+    assert "placing samples left out" in capsys.readouterr().out
+    held = json.loads((tmp_path / "h" / "config.json").read_text())
+    data = held["data"]
+    assert held["place_box"] == "held" and held["training"]["train_samples"] == \
+        data["samples"] + data["grasp_samples_for_both_modules"] - data["placing_samples_off_place_left_out"]
+    from skills.policy.learned import LearnedPolicy
+    assert LearnedPolicy(tmp_path / "h").place_box == "held"
+    common[-1] = str(tmp_path / "h")
+    assert main(["train-policy", "--variant", "mosaic-cod", *common, *detector, "--out", str(tmp_path / "h2")]) == 0
+    capsys.readouterr()
+    assert json.loads((tmp_path / "h2" / "config.json").read_text())["place_box"] == "held"
+    common[-1] = str(tmp_path / "p")
     # a policy of the other env is a start too (transfer), and recorded as such
     import shutil
     shutil.copytree(tmp_path / "p", tmp_path / "pp")

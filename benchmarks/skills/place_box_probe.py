@@ -35,18 +35,18 @@ def probe_part(policy_dir: str, variations: list[str], cubes: list[str], episode
     truth, rows, reset = {}, [], policy.reset
 
     def resetting(env, command) -> None:
+        reset(env, command)
         boxes = env.ground_truth_boxes("front") / env.camera_size
         names = env.object_names()
-        truth["place"] = boxes[names.index(command.place)]
+        truth["place"], truth["kind"] = policy._true_boxes(env.camera_size)[1], command.place_kind
         truth["free"] = [boxes[names.index(s)] for s in env.free_slots()] if command.place_kind == "slot" else []
-        reset(env, command)
 
     def iou(box, other) -> float:
-        return float("nan") if np.isnan(box).any() else box_iou(box, other)
+        return float("nan") if np.isnan(box).any() or np.isnan(other).any() else box_iou(box, other)
 
     def after(variation, repeat, episode, o) -> None:
         fed = policy.last_boxes[1]
-        rows.append({"variation": variation, "episode": episode, "kind": "slot" if variation.endswith("/slot") else "cube",
+        rows.append({"variation": variation, "episode": episode, "kind": truth["kind"],
                      "picked": bool(o.picked), "success": bool(o.success), "place_wrong": bool(o.place_wrong),
                      "iou_expert": iou(fed, truth["place"]),
                      "iou_free": max((iou(fed, f) for f in truth["free"]), default=float("nan"))})

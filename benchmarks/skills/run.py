@@ -94,6 +94,8 @@ def run(args) -> Path:
     if args.policy != "scripted":
         from skills.policy.occp.checkpoint import load_policy
         _, config = load_policy(args.policy, args.env)
+    if args.place_box and not config.get("cod"):
+        raise SystemExit(f"error: --place-box: {args.policy} is fed no detector boxes")
     chunks = [c for c in np.array_split(np.array(variations, dtype=object), args.workers) if len(c)]
     with ProcessPoolExecutor(len(chunks), mp_context=multiprocessing.get_context("spawn")) as pool:
         parts = list(pool.map(evaluate_part, [args.policy] * len(chunks), [args.env] * len(chunks),
@@ -151,7 +153,9 @@ def table(results_dir: Path) -> list[str]:
              "its table. \"lift\": how far a mosaic-cod policy's end effector rises after the grasp before it "
              "may draw the release (`--release-lift`; 0 cm in the runs made before the hold existed). \"boxes of "
              "...\": the detector a row's policy was fed, where the shipped one has replaced it since (a label "
-             "written into that row's JSON then, not by this script).", ""]
+             "written into that row's JSON then, not by this script). \"held place box\": the policy was fed the "
+             "detector's most confident place box of the frames before the grasp, kept from the grasp on "
+             "(`--place-box`, by default the rule the checkpoint was trained with).", ""]
     for env in THESIS:
         mine = [r for r in runs if r["env"] == env]
         if not mine:

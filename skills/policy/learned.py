@@ -56,7 +56,8 @@ class LearnedPolicy:
         self.release_lift = release_lift
         self.place_box = place_box or self.config.get("place_box", "each-step")
         if self.place_box not in TEST_PLACE_BOX_RULES:
-            raise ValueError(f"unknown place box rule {self.place_box!r} (choose from {', '.join(TEST_PLACE_BOX_RULES)})")
+            raise ValueError(f"unknown place box rule {self.place_box!r} "
+                             f"(choose from {', '.join(TEST_PLACE_BOX_RULES)})")
         self.compute_seconds, self.compute_steps = 0.0, 0  # detector + policy time per policy step
         self.frames: list | None = None
 

@@ -25,9 +25,10 @@ def add_parser(sub) -> None:
                    help="agent and demonstrator datasets (tamp collect, --no-render is enough)")
     p.add_argument("--cod", type=Path, default=None, metavar="DIR",
                    help="the detector whose boxes the policy is fed (required unless -gt-bb or mosaic)")
-    p.add_argument("--place-box", choices=PLACE_BOX_RULES, default="each-step",
+    p.add_argument("--place-box", choices=PLACE_BOX_RULES, default=None,
                    help="the detector's place box the policy is fed, in training and then at test: that of each "
-                        "frame, or the most confident one before the grasp, held from the grasp on")
+                        "frame, or the most confident one before the grasp, held from the grasp on (default: the "
+                        "--init-from policy's rule, else each-step)")
     p.add_argument("--only-boxed-places", action="store_true",
                    help="leave out the placing samples whose detector place box is not on the place the expert "
                         "took (IoU <= 0.5 with its ground truth; on a free slot the expert's is one at random)")
@@ -105,9 +106,10 @@ def run(args) -> int:
         raise UsageError(f"--variant {args.variant} is fed the detector's boxes: give --cod DIR")
     if not needs_detector and args.cod is not None:
         raise UsageError(f"--variant {args.variant} sees no detector boxes: --cod is for the others")
-    if not needs_detector and (args.place_box != "each-step" or args.only_boxed_places):
-        option = "--place-box" if args.place_box != "each-step" else "--only-boxed-places"
+    if not needs_detector and (args.place_box or args.only_boxed_places):
+        option = "--place-box" if args.place_box else "--only-boxed-places"
         raise UsageError(f"--variant {args.variant} sees no detector boxes: {option} is for the others")
+    place_box = args.place_box or (start_config.get("place_box") if start is not None else None) or "each-step"
     detector = None
     if needs_detector:  # checked before any rendering
         from perception.cod.checkpoint import load_detector
@@ -130,7 +132,7 @@ def run(args) -> int:
     if detector is not None:
         with tqdm(total=len(steps), desc="detector boxes", unit="frame") as bar:
             from skills.policy.occp.boxes import detector_boxes
-            boxes = detector_boxes(steps, detector, progress=bar.update, place_box=args.place_box)
+            boxes = detector_boxes(steps, detector, progress=bar.update, place_box=place_box)
     rendered = len(steps)
     if model_cfg.base == "mosaic-cod":
         steps, boxes = data.grasp_for_both_modules(steps, boxes)
@@ -146,7 +148,7 @@ def run(args) -> int:
     cfg = PolicyTrainConfig(epochs=args.epochs, lr=args.lr, demos_per_batch=args.batch_demos,
                             holdout_variations=holdout, seed=args.seed, modules=modules)
     metadata = {"env": args.env, "code_version": __version__, "cod": str(args.cod) if detector is not None else None,
-                **({"place_box": args.place_box} if detector is not None else {}),
+                **({"place_box": place_box} if detector is not None else {}),
                 "data": {"datasets": [str(p) for p in args.data], "samples": rendered,
                          **({"placing_samples_off_place_left_out": dropped} if args.only_boxed_places else {}),
                          "grasp_samples_for_both_modules": grasp_copies,

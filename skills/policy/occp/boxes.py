@@ -18,7 +18,8 @@ TEST_PLACE_BOX_RULES = PLACE_BOX_RULES + ("truth",)
 
 class HeldPlaceBox:
     """One skill's held place box: call it with each frame's detected place box, its score and
-    whether the placing module acts; it returns the box to feed."""
+    whether the placing module acts; it returns the box to feed (NaN until a place box has been
+    detected while reaching, and then for good if none was)."""
 
     def __init__(self):
         self.box, self.score = np.full(4, np.nan, np.float32), 0.0
@@ -26,7 +27,7 @@ class HeldPlaceBox:
     def __call__(self, box: np.ndarray, score: float, placing: bool) -> np.ndarray:
         if not placing and score > self.score:
             self.box, self.score = np.array(box, np.float32), float(score)
-        return self.box
+        return self.box.copy()
 
 
 def scored_boxes(detector, image: np.ndarray, embedding: torch.Tensor) -> tuple[np.ndarray, np.ndarray]:
@@ -81,7 +82,8 @@ def held_place_boxes(boxes: np.ndarray, scores: np.ndarray, steps) -> np.ndarray
 
 def off_place(steps, boxes: np.ndarray, min_iou: float = 0.5) -> np.ndarray:
     """(N,) bool: the placing samples of `steps` whose fed place box (`boxes[:, 1]`) is not on the
-    place the expert took (IoU with its ground-truth box at most `min_iou`, or no box). On a free
+    place the expert took (IoU with its ground-truth box at most `min_iou`, no fed box, or the
+    place out of view, its ground-truth box NaN). On a free
     slot the expert takes one at random, which the demonstration cannot tell, so the detector
     often boxes another free slot: such a sample's label goes elsewhere than its box says."""
     from skills.sim.camera import box_iou
