@@ -184,7 +184,7 @@ def table(results_dir: Path) -> list[str]:
 
 
 def main() -> None:
-    from skills.policy.occp.boxes import TEST_PLACE_BOX_RULES
+    from skills.policy.occp.config import TEST_PLACE_BOX_RULES
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--policy", help="checkpoint folder or 'scripted'")

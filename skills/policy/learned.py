@@ -28,7 +28,8 @@ import numpy as np
 import torch
 
 from skills.policy import mixture
-from skills.policy.occp.boxes import TEST_PLACE_BOX_RULES, HeldPlaceBox, scored_boxes
+from skills.policy.occp.boxes import HeldPlaceBox, scored_boxes
+from skills.policy.occp.config import TEST_PLACE_BOX_RULES
 from skills.policy.occp.data import PROPRIO_KEYS
 from skills.policy.occp.enable import EnableSignal
 

@@ -8,8 +8,7 @@ from tamp.exitcodes import SUCCESS
 
 
 def add_parser(sub) -> None:
-    from skills.policy.occp.boxes import PLACE_BOX_RULES
-    from skills.policy.occp.config import VARIANTS, PolicyConfig, PolicyTrainConfig
+    from skills.policy.occp.config import PLACE_BOX_RULES, VARIANTS, PolicyConfig, PolicyTrainConfig
     from skills.sim import ENVS
 
     d, t = PolicyConfig(), PolicyTrainConfig()

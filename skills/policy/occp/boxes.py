@@ -1,6 +1,6 @@
 """The boxes a policy variant is fed: the ground truth (-gt-bb) or the detector's top `target` and
 `target-place` boxes, normalised to the image size; NaN where there is none (the trainer and the
-policy feed zeros). The detector's place box follows one of `PLACE_BOX_RULES`, the same in
+policy feed zeros). The detector's place box follows one of `config.PLACE_BOX_RULES`, the same in
 training and at test: "each-step", the box of every frame; "held" (`HeldPlaceBox`), the most
 confident one of the frames seen while the reaching module acts, kept from the grasp on (the place
 does not move during a skill, and the arm carrying the object passes in front of it). At test
@@ -12,8 +12,6 @@ import numpy as np
 import torch
 
 BOX_CLASSES = ("target", "target-place")
-PLACE_BOX_RULES = ("each-step", "held")  # training and test
-TEST_PLACE_BOX_RULES = PLACE_BOX_RULES + ("truth",)
 
 
 class HeldPlaceBox:

@@ -27,6 +27,10 @@ def parse_variant(name: str) -> tuple[str, bool, bool]:
 
 VARIANTS = tuple(b + g + p for b in BASES for g in ("", "-gt-bb") for p in ("", "-p")
                  if not (b == "mosaic" and g))
+# how a detector-fed policy's place box is chosen (skills.policy.occp.boxes), in training and at test;
+# "truth" (the simulator's place box) only at test, as a diagnosis
+PLACE_BOX_RULES = ("each-step", "held")
+TEST_PLACE_BOX_RULES = PLACE_BOX_RULES + ("truth",)
 
 
 @dataclass
