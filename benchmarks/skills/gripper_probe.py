@@ -74,7 +74,7 @@ class Events:
             if placing and not released:
                 self.masses.append(mass_above)
                 place = policy.command.place
-                truth = env.ground_truth_boxes("front")[env.object_names().index(place)] / env.camera_size
+                truth = policy._true_boxes(env.camera_size)[1]
                 self.box_errors.append(float(np.abs(policy.last_boxes[1] - truth).max()))
                 if not decision:
                     centre = (env.fixed_places[place].center if place in env.fixed_places

@@ -111,9 +111,10 @@ def run(args) -> Path:
     held = draws_release(variant)
     if held and lift != RELEASE_LIFT:
         name += f"-lift{lift:g}"
-    place_box = args.place_box or config.get("place_box", "each-step")
-    if args.place_box and args.place_box != config.get("place_box", "each-step"):
-        name += f"-{args.place_box}-place-box"
+    trained_rule = config.get("place_box", "each-step")
+    place_box = args.place_box or trained_rule
+    if place_box != trained_rule:
+        name += f"-{place_box}-place-box"
     result.update(release_lift=lift if held else None, place_box=place_box if config.get("cod") else None)
     result.update(policy=str(args.policy), variant=variant,
                   env=args.env, cubes=cubes if args.env == "blocks" else None, seed=args.seed,
