@@ -315,7 +315,7 @@ def test_the_embedding_feed_scores_what_the_frame_feed_scores_and_refits_a_one_m
     (["--variant", "mosaic-cod", "--cod", "{tmp}/none"], 35, "checkpoint folder not found"),
     (["--variant", "mosaic-cod-gt-bb", "--env", "pick-place"], 36, "a blocks dataset, not pick-place"),
     (["--variant", "mosaic-cod-gt-bb", "--cod", "{tmp}/none"], 2, "sees no detector boxes: --cod is for the others"),
-    (["--variant", "mosaic-cod-gt-bb", "--modules", "place"], 2, "--modules trains some modules of a trained policy"),
+    (["--variant", "mosaic-cod-gt-bb", "--modules", "place"], 2, "--modules trains some modules on a trained backbone"),
     (["--variant", "mosaic-p", "--place-box", "held"], 2, "sees no detector boxes: --place-box is for the others"),
     (["--variant", "mosaic-cod-gt-bb", "--only-boxed-places"], 2, "--only-boxed-places is for the others"),
 ])
@@ -424,7 +424,7 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     base = [*common[:-2], "--out", str(tmp_path / "s")]
     assert main(["train-policy", "--variant", "mosaic", *base, "--backbone-from", str(tmp_path / "p"),
                  "--init-from", str(tmp_path / "p")]) == 2
-    assert "--backbone-from starts fresh control modules: not with --init-from or --modules" in capsys.readouterr().err
+    assert "--backbone-from starts fresh control modules: not with --init-from" in capsys.readouterr().err
     assert main(["train-policy", "--variant", "mosaic", *base, "--backbone-from", str(tmp_path / "p"),
                  "--lr", "1e-9", "--seed", "1"]) == 0  # another seed: a fresh backbone would differ from p's
     capsys.readouterr()
@@ -434,6 +434,13 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     p_backbone = p_net.backbone.state_dict()
     assert all(torch.allclose(v, p_backbone[k], atol=1e-6) for k, v in s_net.backbone.state_dict().items())
     assert list(s_net.control) == ["control"]
+    # with --modules, fresh control modules on the frozen backbone: p's backbone bit for bit
+    assert main(["train-policy", "--variant", "mosaic-p", *base[:-1], str(tmp_path / "f"), "--backbone-from",
+                 str(tmp_path / "p"), "--modules", "control", "--seed", "1"]) == 0
+    capsys.readouterr()
+    f_net, f_config = load_policy(tmp_path / "f", "blocks")
+    assert f_config["training"]["modules"] == ["control"] and f_config["model"]["variant"] == "mosaic-p"
+    assert all(torch.equal(v, p_backbone[k]) for k, v in f_net.backbone.state_dict().items())
     # the checkpoint as a skill policy: eval-skill's JSON
     assert main(["eval-skill", "--policy", str(tmp_path / "p"), "--env", "blocks", "--variations", "1",
                  "--episodes", "1", "--repeats", "1", "--json", "--video", str(tmp_path / "videos")]) == 0
@@ -650,8 +657,9 @@ def test_the_grasp_is_held_until_the_end_effector_has_risen_release_lift():
     assert p._gripper(0.0, 0.16) == -1.0  # lifted 6 cm: the release is drawn (mass 0: it opens)
     assert [p._gripper(1.0, 0.05) for _ in range(RELEASE_STEPS - 1)] == [-1.0] * (RELEASE_STEPS - 1)
     assert p.done  # open for RELEASE_STEPS policy steps: the skill ends
-    one_module = policy("mosaic-ctod-p")  # thresholded, no hold
-    assert one_module._gripper(1.0, 0.10) == 1.0 and one_module._gripper(0.0, 0.10) == -1.0
+    one_module = policy("mosaic-ctod-p")  # the same rule for one control module: held until lifted
+    assert one_module._gripper(1.0, 0.10) == 1.0 and one_module._gripper(0.0, 0.12) == 1.0
+    assert one_module._gripper(0.0, 0.16) == -1.0 and one_module._gripper(1.0, 0.16) == -1.0
 
 
 def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
@@ -673,8 +681,10 @@ def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
     assert abs(np.mean(draws) - 0.7) < 0.03 and all(policy._closes(1.0) for _ in range(100))
     policy.released = 1  # once open, it stays open, whatever the mass
     assert not any(policy._closes(1.0) for _ in range(100))
-    policy.c = PolicyConfig(variant="mosaic-ctod")  # one module: thresholded, never latched
-    assert [policy._closes(m) for m in (0.2, 0.49, 0.51)] == [False, False, True]
+    policy.c, policy.released = PolicyConfig(variant="mosaic-ctod"), 0  # one module: the same rule
+    policy.enable = EnableSignal()
+    draws = [policy._closes(0.2) for _ in range(2000)]
+    assert abs(np.mean(draws) - 0.2) < 0.03
 
 
 def test_the_held_place_box_is_the_most_confident_before_the_grasp_and_kept_after_and_truth_is_the_sims(monkeypatch):

@@ -127,9 +127,11 @@ class LearnedPolicy:
         return command
 
     def _closes(self, mass_above: float) -> bool:
-        """The gripper command from the mixture's mass on closing. For mosaic-cod the grasp and the
-        release are one-time events (the enable signal then hands over for good; the skill then
-        ends), and each module puts less than half its mass on its event where the expert would
+        """The gripper command from the mixture's mass on closing, by one rule for every variant (so
+        the variants differ in what their control modules see, not in how their actions are read).
+        The grasp and the release are one-time events (the enable signal then hands over for good,
+        for mosaic-cod to the placing module; the skill then ends), and the mass is under half on
+        the event where the expert would
         act when the arm is a centimetre off the expert's path (the reaching module's close mass
         0.12-0.21 at the object; the placing module's mass on "closed" stayed above 0.7 over the
         bin, so it never opened: benchmarks/skills/README.md). So both are drawn from the mass at
@@ -137,15 +139,12 @@ class LearnedPolicy:
         the placing module has opened (`released` counts only its steps), the gripper stays open.
         Right after the grasp the blocks placing module's mass on "closed" is only 0.5-0.8, so the
         draw dropped the cube there; the expert always lifts it first, so no release is drawn
-        before the end effector has risen `release_lift` above its grasp height (0: no such hold).
-        Else the gripper closes where more than half the mass is above 0."""
-        if self.c.base == "mosaic-cod":
-            if self.released:  # the release is latched: the skill is ending
-                return False
-            if self.enable.placing and self.lifted < self.release_lift:
-                return True  # hold the grasped object until it is lifted
-            return bool(self.rng.random() < mass_above)
-        return mass_above > 0.5
+        before the end effector has risen `release_lift` above its grasp height (0: no such hold)."""
+        if self.released:  # the release is latched: the skill is ending
+            return False
+        if self.enable.placing and self.lifted < self.release_lift:
+            return True  # hold the grasped object until it is lifted
+        return bool(self.rng.random() < mass_above)
 
     def _annotated(self, image: np.ndarray, placing: bool) -> np.ndarray:
         """A copy of the frame at VIDEO_SIZE with the fed boxes (target red, place green) and the module acting."""

@@ -51,13 +51,13 @@ def add_parser(sub) -> None:
     p.add_argument("--backbone-from", type=Path, default=None, metavar="DIR",
                    help="start the backbone (frame encoder, attention layers, read-out) from this policy of "
                         "any variant, with its architecture; the control modules start fresh and the whole "
-                        "network trains: a baseline from the same visual features (not with --init-from or "
-                        "--modules)")
+                        "network trains, or with --modules only those modules on the frozen backbone: a "
+                        "baseline from the same visual features (not with --init-from)")
     p.add_argument("--modules", default="", metavar="NAMES",
-                   help="train only these control modules of the --init-from policy (comma-separated: reach, "
-                        "place for mosaic-cod, control for the others), its backbone and other modules frozen: "
-                        "their control embeddings are computed once, so an epoch takes seconds (default: the "
-                        "whole network)")
+                   help="train only these control modules of the --init-from policy, or fresh ones on the "
+                        "--backbone-from policy's backbone (comma-separated: reach, place for mosaic-cod, "
+                        "control for the others), the backbone and other modules frozen: their control "
+                        "embeddings are computed once, so an epoch takes seconds (default: the whole network)")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
     add_verbose(p)
     p.set_defaults(run=run)
@@ -79,8 +79,8 @@ def run(args) -> int:
     if args.backbone_from is not None:  # checked before any rendering
         from dataclasses import replace
 
-        if args.init_from is not None or args.modules:
-            raise UsageError("--backbone-from starts fresh control modules: not with --init-from or --modules")
+        if args.init_from is not None:
+            raise UsageError("--backbone-from starts fresh control modules: not with --init-from")
         backbone, backbone_config = load_policy(args.backbone_from)
         model_cfg = replace(backbone.config, variant=args.variant, action_repeat=args.action_repeat)
     if args.init_from is not None:  # checked before any rendering
@@ -95,8 +95,8 @@ def run(args) -> int:
                              "fed the other boxes, -gt-bb or the detector's, is a start too)")
         model_cfg = start.config
     modules = list(dict.fromkeys(m for m in args.modules.split(",") if m))
-    if modules and start is None:
-        raise UsageError("--modules trains some modules of a trained policy: give --init-from DIR")
+    if modules and start is None and backbone is None:
+        raise UsageError("--modules trains some modules on a trained backbone: give --init-from or --backbone-from DIR")
     if set(modules) - set(model_cfg.modules):
         raise UsageError(f"--modules: {sorted(set(modules) - set(model_cfg.modules))[0]} is not a control module "
                          f"of {model_cfg.variant} ({', '.join(model_cfg.modules)})")

@@ -31,11 +31,12 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     """Train on `steps` with input `boxes`, writing the best model to `out_dir`; returns the summary.
     `start` (a policy of `model_cfg`) gives the initial weights, or `backbone` (a policy of any
     variant with `model_cfg`'s backbone shapes) those of the backbone alone, the control modules
-    fresh; a resumed state overrides them.
-    ValueError for `cfg.modules` without `start` or naming a module the variant does not have."""
+    fresh; a resumed state overrides them. With `cfg.modules`, only those modules train, on the
+    frozen backbone of `start` or `backbone`.
+    ValueError for `cfg.modules` without either or naming a module the variant does not have."""
     from tqdm import tqdm
 
-    if cfg.modules and (start is None or not set(cfg.modules) <= set(model_cfg.modules)):
+    if cfg.modules and ((start is None and backbone is None) or not set(cfg.modules) <= set(model_cfg.modules)):
         raise ValueError(f"training only the modules {cfg.modules} needs a trained policy with them "
                          f"(this variant has {list(model_cfg.modules)})")
     out = Path(out_dir)
@@ -46,7 +47,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     elif backbone is not None:
         model.backbone.load_state_dict(backbone.backbone.state_dict())
     train_idx, val_idx = split_episodes(steps, cfg)
-    if not cfg.modules:  # a refit (`modules`) keeps the statistics the start policy was trained with
+    if not (cfg.modules and start is not None):  # a refit keeps the statistics the start was trained with
         model.standardise_inputs(torch.from_numpy(np.nan_to_num(boxes[train_idx], nan=0.0)),
                                  torch.from_numpy(steps.proprio[train_idx]), keep_outputs=start is not None)
     info = {"epoch": 0, "best_val": float("inf"), "history": [], "train_seconds": 0.0}
