@@ -129,13 +129,27 @@ def run(args) -> Path:
 
 
 def draws_release(variant: str) -> bool:
-    """Whether a policy of `variant` draws its release (mosaic-cod, any suffix): the lift hold applies."""
+    """Whether a policy of `variant` draws its release (every learned variant since commit 80f29c7,
+    mosaic-cod alone before): the lift hold applies."""
     from skills.policy.occp.config import parse_variant
 
     try:
-        return parse_variant(variant)[0] == "mosaic-cod"
+        return bool(parse_variant(variant))
     except ValueError:  # the scripted expert
         return False
+
+
+def gripper_label(result: dict) -> str:
+    """How a row's gripper was decided: the lift hold it ran with; none written (a run before the
+    hold existed) is 0 cm for mosaic-cod, a threshold for the other variants, which then closed
+    where more than half the mixture's mass was on closing."""
+    from skills.policy.occp.config import parse_variant
+
+    if result.get("release_lift") is not None:
+        return f", lift {100 * result['release_lift']:g} cm"
+    if not draws_release(result["variant"]):
+        return ""
+    return ", lift 0 cm" if parse_variant(result["variant"])[0] == "mosaic-cod" else ", gripper at mass > 0.5"
 
 
 def cell(value, std=None) -> str:
@@ -151,8 +165,10 @@ def table(results_dir: Path) -> list[str]:
              "Rates in percent, mean ± std over the repeats (the thesis' protocol: 10 episodes x 3 repeats per "
              "variation). Every rollout is a fresh scene (seeds unseen in training) and a fresh Panda "
              "demonstration. Our rows come from `benchmarks/skills/run.py`; each row's command is listed below "
-             "its table. \"lift\": how far a mosaic-cod policy's end effector rises after the grasp before it "
-             "may draw the release (`--release-lift`; 0 cm in the runs made before the hold existed). \"boxes of "
+             "its table. \"lift\": how far a policy's end effector rises after the grasp before it may draw the "
+             "release (`--release-lift`; 0 cm in the runs made before the hold existed; before commit 80f29c7 "
+             "only mosaic-cod drew its gripper events, the other variants closed where more than half the "
+             "mixture's mass was on closing: \"gripper at mass > 0.5\"). \"boxes of "
              "...\": the detector a row's policy was fed, where the shipped one has replaced it since (a label "
              "written into that row's JSON then, not by this script). \"held place box\": the policy was fed the "
              "detector's most confident place box of the frames before the grasp, kept from the grasp on "
@@ -165,8 +181,7 @@ def table(results_dir: Path) -> list[str]:
                   "| policy | variant | variations x episodes x repeats | " + " | ".join(HEADS) + " |",
                   "|---|---|---|" + "---|" * len(HEADS)]
         for r in mine:
-            variant = r["variant"] + (f", lift {100 * r.get('release_lift', 0):g} cm" if draws_release(r["variant"])
-                                      else "") + (f", {r['boxes']}" if r.get("boxes") else "") \
+            variant = r["variant"] + gripper_label(r) + (f", {r['boxes']}" if r.get("boxes") else "") \
                 + (f", {r['place_box']} place box" if r.get("place_box") in ("held", "truth") else "")
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# The four variants of the thesis' comparison (Tables 3.6 / 3.9) on the same visual features: the
+# frozen backbone of a trained policy, fresh control modules for each variant (train-policy
+# --backbone-from --modules), the same 40 epochs on the same samples, then 16 x 10 x 1 rollouts of
+# each (benchmarks/skills/run.py). What differs between the rows is only what the control modules
+# are fed: no box (mosaic), the detector's target box (mosaic-ctod), the detector's target and
+# place boxes to a reaching and a placing module (mosaic-cod), the simulator's boxes
+# (mosaic-cod-gt-bb). Resumable: rerun after a kill (a finished step is skipped; train-policy
+# resumes its own runs). Extra train-policy options for mosaic-cod-p (e.g. the blocks policy's
+# "--place-box held --only-boxed-places") go in COD_ARGS.
+#   bash benchmarks/skills/frozen_baselines.sh ENV BACKBONE COD OUT_PREFIX DATASET...
+set -euo pipefail
+env=$1 backbone=$2 cod=$3 prefix=$4
+shift 4
+common=(--env "$env" --data "$@" --backbone-from "$backbone" --epochs 40 --lr 1e-3 --batch-demos 16
+        --render-workers 2)
+train() {  # VARIANT MODULES [DETECTOR OPTIONS...]
+    local variant=$1 modules=$2 out="$prefix-$1"
+    shift 2
+    [[ -e "$out/.baseline-trained" ]] && return
+    tamp train-policy --variant "$variant" --modules "$modules" "${common[@]}" "$@" --out "$out"
+    touch "$out/.baseline-trained"
+}
+# shellcheck disable=SC2086  # COD_ARGS is a list of options
+train mosaic-cod-p reach,place --cod "$cod" ${COD_ARGS:-}
+train mosaic-cod-gt-bb-p reach,place
+train mosaic-ctod-p control --cod "$cod"
+train mosaic-p control
+for variant in mosaic-cod-p mosaic-cod-gt-bb-p mosaic-ctod-p mosaic-p; do
+    out="$prefix-$variant"
+    [[ -e "$out/.baseline-evaluated" ]] && continue
+    python benchmarks/skills/run.py --policy "$out" --env "$env" --episodes 10 --repeats 1 --workers 2
+    touch "$out/.baseline-evaluated"
+done
