@@ -119,17 +119,23 @@ class ScriptedExpert:
         """The next action (7,) and the phase it belongs to."""
         phase = min(self.phase, len(PHASES) - 1)
         target, grip, tolerance = self._phase_target()
-        error = target - self.env.eef_pos()
         self.phase_steps += 1
-        self._advance(bool(np.linalg.norm(error) < tolerance))
-        action = np.zeros(7)
-        action[:3] = np.clip(error / POS_SCALE * 1.5, -MAX_SPEED, MAX_SPEED)
-        action[3:6] = np.clip(_rotation_error(self.target_rot, self.env.eef_rot()) / ROT_SCALE, -1, 1)
-        action[6] = grip
-        return action, phase
+        self._advance(bool(np.linalg.norm(target - self.env.eef_pos()) < tolerance))
+        return servo_action(self.env, target, self.target_rot, grip), phase
 
 
-def _rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
+def servo_action(env, target: np.ndarray, target_rot: np.ndarray, grip: float) -> np.ndarray:
+    """The expert's control law: the action (7,) that moves the end effector towards `target`
+    (proportional, at most MAX_SPEED per axis) and turns it towards `target_rot`, with the gripper
+    command `grip`."""
+    action = np.zeros(7)
+    action[:3] = np.clip((target - env.eef_pos()) / POS_SCALE * 1.5, -MAX_SPEED, MAX_SPEED)
+    action[3:6] = np.clip(rotation_error(target_rot, env.eef_rot()) / ROT_SCALE, -1, 1)
+    action[6] = grip
+    return action
+
+
+def rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
     """Axis-angle vector (world frame) that turns `current` into `target`."""
     delta = target @ current.T
     angle = np.arccos(np.clip((np.trace(delta) - 1) / 2, -1.0, 1.0))

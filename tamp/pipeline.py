@@ -5,7 +5,9 @@ The three parts are plug-ins: a perception (`perception.PERCEPTION`), a planner
 and a skill policy (`skills.policy.POLICIES`). Each cycle perceives the
 BlocksWorld facts, plans once from them, and executes the plan's pick / place
 pairs as skills; after each skill the perceived facts must contain its
-expected effects, otherwise the loop re-plans from what it perceives.
+expected effects, otherwise the loop re-plans from what it perceives. Each
+skill starts with the arm at its start pose, where every training and
+evaluation episode of a skill starts (`skills.homing`).
 """
 from __future__ import annotations
 
@@ -17,6 +19,7 @@ from planner.errors import PlanningInputError
 from planner.search import SearchResult
 from planner.task import Task
 from skills.checks import SkillOutcome
+from skills.homing import home_pose, return_home
 from skills.commands import Command
 
 Planner = Callable[[Task], SearchResult]
@@ -103,6 +106,7 @@ def plan_and_execute(task: Task, planner: Planner, perception, policy, robot: st
     env = make_env("blocks", robot=robot, cubes=cubes, seed=seed, camera_size=camera_size)
     env.set_scene(towers)
     env.reset()
+    home = home_pose(env)
     result = PipelineResult(goal_reached=False)
     goal = {task.facts[i] for i in task.goal}
     try:
@@ -125,6 +129,8 @@ def plan_and_execute(task: Task, planner: Planner, perception, policy, robot: st
                 return result
             for command, expected in skill_commands(plan.plan):
                 command = resolve_slot(env, command)
+                if result.skills:
+                    return_home(env, home)
                 outcome = _execute(env, command, policy, frames)
                 perceived = perception(env)
                 record = SkillRecord(command, outcome, expected, perceived)

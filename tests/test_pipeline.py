@@ -2,6 +2,7 @@
 perception and policy plug-ins chosen by name."""
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from domains import BLOCKSWORLD_DOMAIN, DEFAULT_SCENE_PROBLEM
@@ -123,9 +124,11 @@ class LoggingPolicy:
 
     def __init__(self):
         self.inner, self.commands, self.images, self.cameras = make_policy("scripted"), [], 0, ("front",)
+        self.starts = []  # the end effector's (position, rotation) at each skill's start
 
     def reset(self, env, command):
         self.commands.append(command)
+        self.starts.append((env.eef_pos(), env.eef_rot()))
         self.inner.reset(env, command)
 
     def act(self, observation):
@@ -150,6 +153,11 @@ def test_a_new_perception_and_policy_are_one_registry_line_each(monkeypatch, cap
     assert [c.pick for c in made["policy"].commands] == ["red", "blue", "green", "yellow"]
     assert made["policy"].images == 5  # the observation carried the 48 px image while it was asked for
     assert made["perception"].calls == 1 + 4  # before the plan, and after each skill
+    (home, home_rot), *later = made["policy"].starts  # every skill starts at the pose of the first
+    from skills.homing import POS_TOLERANCE
+    from skills.scripted import rotation_error
+    assert all(np.linalg.norm(pos - home) < POS_TOLERANCE for pos, _ in later)
+    assert all(np.linalg.norm(rotation_error(home_rot, rot)) < 0.05 for _, rot in later)
 
 
 def test_unknown_plug_in_names_are_usage_errors(capsys):

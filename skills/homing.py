@@ -1,0 +1,37 @@
+"""Returning the arm to its start pose between the skills of a multi-step task.
+
+Every training and evaluation episode of a skill starts with the arm at the pose `reset()`
+gives; a learned skill has seen no other start. So between two skills of plan-and-execute the
+arm goes back there, gripper open, as a robot moves to its home configuration between tasks:
+first straight up to the home height (a skill ends low, right above what it placed), then
+across, by the scripted expert's control law on the end effector's pose.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from skills.scripted import rotation_error, servo_action
+
+POS_TOLERANCE = 0.01  # metres from the home position
+ROT_TOLERANCE = 0.05  # radians from the home orientation
+MAX_HOME_STEPS = 200  # control steps (10 s at 20 Hz)
+
+
+def home_pose(env) -> tuple[np.ndarray, np.ndarray]:
+    """(end-effector position, rotation matrix) now: call it right after `reset()`."""
+    return env.eef_pos().copy(), env.eef_rot().copy()
+
+
+def return_home(env, home: tuple[np.ndarray, np.ndarray], max_steps: int = MAX_HOME_STEPS) -> int:
+    """Drive the end effector to `home` (a `home_pose`), rising first where it is below the home
+    height; returns the control steps taken (`max_steps` where it did not get there)."""
+    pos, rot = home
+    for steps in range(max_steps):
+        eef = env.eef_pos()
+        turned = np.linalg.norm(rotation_error(rot, env.eef_rot()))
+        if np.linalg.norm(eef - pos) < POS_TOLERANCE and turned < ROT_TOLERANCE:
+            return steps
+        rising = eef[2] < pos[2] - POS_TOLERANCE
+        target = np.array([eef[0], eef[1], pos[2]]) if rising else pos
+        env.step(servo_action(env, target, rot, -1.0))
+    return max_steps
