@@ -117,7 +117,21 @@ def run_all(args):
             f.write(json.dumps(result) + "\n")
         print(f"[{i}/{len(todo)}] {problem.stem} {planner} {heuristic}: {result['status']} "
               f"{result['expanded']} expanded in {result['search_time']:.2f}s", flush=True)
-    write_table(runs_file, args.out / "table.md", args)
+    write_table(runs_file, args.out / "table.md", this_command())
+
+
+def this_command() -> str:
+    return " ".join(["python", "benchmarks/planner_speed/run.py", *sys.argv[1:]])
+
+
+def recorded_command(table_file: Path) -> str | None:
+    """The command an existing table names (the runs' command, which --table-only keeps)."""
+    if not table_file.exists():
+        return None
+    for line in table_file.read_text().splitlines():
+        if line.startswith("Command: `"):
+            return line[len("Command: `"):].rstrip().rstrip("`")
+    return None
 
 
 def _rate(r):
@@ -129,11 +143,12 @@ def _mean(xs):
     return statistics.mean(xs) if xs else None
 
 
-def write_table(runs_file: Path, table_file: Path, args) -> None:
+def write_table(runs_file: Path, table_file: Path, command: str) -> None:
+    """The table of the runs in `runs_file`, made by `command`."""
     runs = [json.loads(l) for l in runs_file.read_text().splitlines()]
     sizes = sorted({r["blocks"] for r in runs})
     lines = ["# Planner speed: A* on reference BlocksWorld problems", "",
-             f"Command: `{' '.join(['python', 'benchmarks/planner_speed/run.py', *sys.argv[1:]])}`  ",
+             f"Command: `{command}`  ",
              f"Machine: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
              f"Python {platform.python_version()}, one run at a time.  ",
              "Expansions per second = expanded / search time of each run (time-outs count with their "
@@ -183,7 +198,8 @@ def main():
     if "pyperplan" in args.planners and not args.table_only and importlib.util.find_spec("pyperplan") is None:
         ap.error("pyperplan is not installed: pip install '.[bench]' (or --planners tamp,fast-downward)")
     if args.table_only:
-        write_table(args.out / "runs.jsonl", args.out / "table.md", args)
+        table = args.out / "table.md"
+        write_table(args.out / "runs.jsonl", table, recorded_command(table) or this_command())
     else:
         run_all(args)
 
