@@ -165,3 +165,16 @@ def test_reference_logs_folder_reads_like_the_summary(summary):
         assert logs[key]["solved"] == csv_ref[key]["solved"]
         if logs[key]["solved"]:
             assert logs[key]["plan_length"] == csv_ref[key]["plan_length"]
+
+
+def test_planner_speed_table_only_keeps_the_runs_command(tmp_path):
+    from benchmarks.planner_speed.run import recorded_command, write_table
+
+    runs = tmp_path / "runs.jsonl"
+    runs.write_text(json.dumps({"problem": "probBLOCKS-6-0", "blocks": 6, "planner": "tamp", "heuristic": "lmcut",
+                                "status": "solved", "expanded": 100, "search_time": 0.5, "time_limit": 60}) + "\n")
+    table = tmp_path / "table.md"
+    assert recorded_command(table) is None
+    write_table(runs, table, "python benchmarks/planner_speed/run.py --sizes 6")
+    assert recorded_command(table) == "python benchmarks/planner_speed/run.py --sizes 6"
+    assert "| 6 | 200 | 0.500 | 1/1 |" in table.read_text()
