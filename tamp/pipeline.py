@@ -19,7 +19,7 @@ from planner.errors import PlanningInputError
 from planner.search import SearchResult
 from planner.task import Task
 from skills.checks import SkillOutcome
-from skills.homing import home_pose, return_home
+from skills.homing import MAX_HOME_STEPS, home_pose, return_home
 from skills.commands import Command
 
 Planner = Callable[[Task], SearchResult]
@@ -99,7 +99,8 @@ def plan_and_execute(task: Task, planner: Planner, perception, policy, robot: st
                      log=print) -> PipelineResult:
     """Build the task's initial state as a scene, then perceive - plan - act - check until the goal holds.
 
-    With `frames`, every step's front-camera image (ground-truth boxes drawn) is appended to it."""
+    With `frames`, every step's front-camera image is appended to it (in the skills with the
+    ground-truth boxes drawn, not on the way back to the start pose)."""
     from skills.sim import make_env
 
     towers, cubes = scene_from_task(task)
@@ -129,8 +130,8 @@ def plan_and_execute(task: Task, planner: Planner, perception, policy, robot: st
                 return result
             for command, expected in skill_commands(plan.plan):
                 command = resolve_slot(env, command)
-                if result.skills:
-                    return_home(env, home)
+                if result.skills and not return_home(env, home, on_step=_frame_adder(env, frames)):
+                    log(f"the arm did not get back to its start pose in {MAX_HOME_STEPS} steps")
                 outcome = _execute(env, command, policy, frames)
                 perceived = perception(env)
                 record = SkillRecord(command, outcome, expected, perceived)
@@ -143,6 +144,13 @@ def plan_and_execute(task: Task, planner: Planner, perception, policy, robot: st
         return result
     finally:
         env.close()
+
+
+def _frame_adder(env, frames: list | None):
+    """With `frames`, a callable that appends the front camera's image now (no boxes), else None."""
+    if frames is None:
+        return None
+    return lambda: frames.append(env.camera_image("front", depth=False)["rgb"])
 
 
 def _execute(env, command: Command, policy, frames: list | None) -> SkillOutcome:

@@ -167,14 +167,27 @@ def test_reference_logs_folder_reads_like_the_summary(summary):
             assert logs[key]["plan_length"] == csv_ref[key]["plan_length"]
 
 
-def test_planner_speed_table_only_keeps_the_runs_command(tmp_path):
-    from benchmarks.planner_speed.run import recorded_command, write_table
+def test_planner_speed_table_only_keeps_the_runs_command(tmp_path, monkeypatch):
+    from benchmarks.planner_speed import run as planner_speed
 
-    runs = tmp_path / "runs.jsonl"
-    runs.write_text(json.dumps({"problem": "probBLOCKS-6-0", "blocks": 6, "planner": "tamp", "heuristic": "lmcut",
-                                "status": "solved", "expanded": 100, "search_time": 0.5, "time_limit": 60}) + "\n")
+    (tmp_path / "runs.jsonl").write_text(json.dumps({
+        "problem": "probBLOCKS-6-0", "blocks": 6, "planner": "tamp", "heuristic": "lmcut", "status": "solved",
+        "expanded": 100, "search_time": 0.5, "time_limit": 60}) + "\n")
     table = tmp_path / "table.md"
-    assert recorded_command(table) is None
-    write_table(runs, table, "python benchmarks/planner_speed/run.py --sizes 6")
-    assert recorded_command(table) == "python benchmarks/planner_speed/run.py --sizes 6"
-    assert "| 6 | 200 | 0.500 | 1/1 |" in table.read_text()
+    planner_speed.write_table(tmp_path / "runs.jsonl", table, "python benchmarks/planner_speed/run.py --sizes 6")
+    monkeypatch.setattr("sys.argv", ["run.py", "--table-only", "--out", str(tmp_path)])
+    planner_speed.main()
+    text = table.read_text()
+    assert "Command: `python benchmarks/planner_speed/run.py --sizes 6`" in text and "| 6 | 200 | 0.500 | 1/1 |" in text
+    table.unlink()  # no table yet: the command is this one
+    planner_speed.main()
+    assert planner_speed.recorded_command(table) == f"python benchmarks/planner_speed/run.py --table-only --out {tmp_path}"
+
+
+def test_skills_table_labels_each_rows_gripper_rule():
+    from benchmarks.skills.run import gripper_label
+
+    assert gripper_label({"variant": "mosaic-p", "release_lift": 0.05}) == ", lift 5 cm"
+    assert gripper_label({"variant": "mosaic-cod-p"}) == ", lift 0 cm"  # run before the hold existed
+    assert gripper_label({"variant": "mosaic-ctod-p", "release_lift": None}) == ", gripper at mass > 0.5"
+    assert gripper_label({"variant": "scripted expert", "release_lift": None}) == ""

@@ -154,10 +154,10 @@ def test_a_new_perception_and_policy_are_one_registry_line_each(monkeypatch, cap
     assert made["policy"].images == 5  # the observation carried the 48 px image while it was asked for
     assert made["perception"].calls == 1 + 4  # before the plan, and after each skill
     (home, home_rot), *later = made["policy"].starts  # every skill starts at the pose of the first
-    from skills.homing import POS_TOLERANCE
+    from skills.homing import POS_TOLERANCE, ROT_TOLERANCE
     from skills.scripted import rotation_error
     assert all(np.linalg.norm(pos - home) < POS_TOLERANCE for pos, _ in later)
-    assert all(np.linalg.norm(rotation_error(home_rot, rot)) < 0.05 for _, rot in later)
+    assert all(np.linalg.norm(rotation_error(home_rot, rot)) < ROT_TOLERANCE for _, rot in later)
 
 
 def test_unknown_plug_in_names_are_usage_errors(capsys):
@@ -170,3 +170,24 @@ def test_unknown_plug_in_names_are_usage_errors(capsys):
         make_perception("nonsense")
     with pytest.raises(KeyError, match="unknown policy"):
         make_policy("nonsense")
+
+
+def test_the_arm_returns_to_its_start_pose_from_where_a_skill_left_it():
+    from skills.homing import at_home, home_pose, return_home
+    from skills.sim import make_env
+
+    env = make_env("blocks", robot="ur5e", cubes=["red", "green", "blue"], seed=3, camera_size=32)
+    try:
+        env.reset()
+        home = home_pose(env)
+        away = np.array([0.6, -0.6, -0.8, 0.3, 0.0, 0.4, 1.0])  # down, sideways and turned, gripper closed
+        for _ in range(15):
+            env.step(away)
+        assert not at_home(env, home)
+        steps = []
+        assert return_home(env, home, on_step=lambda: steps.append(env.eef_pos()))
+        assert at_home(env, home) and 0 < len(steps) < 200
+        assert min(p[2] for p in steps) >= steps[0][2] - 0.01  # it rose first, never went lower
+        assert return_home(env, home, on_step=lambda: steps.append(None)) and steps[-1] is not None  # there: no step
+    finally:
+        env.close()

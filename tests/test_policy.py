@@ -441,6 +441,10 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     f_net, f_config = load_policy(tmp_path / "f", "blocks")
     assert f_config["training"]["modules"] == ["control"] and f_config["model"]["variant"] == "mosaic-p"
     assert all(torch.equal(v, p_backbone[k]) for k, v in f_net.backbone.state_dict().items())
+    assert main(["train-policy", "--variant", "mosaic-cod-gt-bb", *base[:-1], str(tmp_path / "g"), "--backbone-from",
+                 str(tmp_path / "p"), "--modules", "reach"]) == 2  # a fresh placing module left untrained
+    assert "the control modules start fresh, so train all of mosaic-cod-gt-bb's (reach,place)" in \
+        capsys.readouterr().err
     # the checkpoint as a skill policy: eval-skill's JSON
     assert main(["eval-skill", "--policy", str(tmp_path / "p"), "--env", "blocks", "--variations", "1",
                  "--episodes", "1", "--repeats", "1", "--json", "--video", str(tmp_path / "videos")]) == 0
@@ -681,8 +685,7 @@ def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
     assert abs(np.mean(draws) - 0.7) < 0.03 and all(policy._closes(1.0) for _ in range(100))
     policy.released = 1  # once open, it stays open, whatever the mass
     assert not any(policy._closes(1.0) for _ in range(100))
-    policy.c, policy.released = PolicyConfig(variant="mosaic-ctod"), 0  # one module: the same rule
-    policy.enable = EnableSignal()
+    policy.released, policy.enable = 0, EnableSignal()  # a new skill: a close is drawn again
     draws = [policy._closes(0.2) for _ in range(2000)]
     assert abs(np.mean(draws) - 0.2) < 0.03
 

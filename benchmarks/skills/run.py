@@ -214,7 +214,7 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=RESULTS)
     ap.add_argument("--table-only", action="store_true")
     ap.add_argument("--release-lift", type=float, default=None,
-                    help="metres a learned mosaic-cod policy's end effector rises after the grasp before it may release "
+                    help="metres a learned policy's end effector rises after the grasp before it may release "
                          "(default: skills.policy.learned.RELEASE_LIFT; 0: no hold)")
     ap.add_argument("--place-box", choices=TEST_PLACE_BOX_RULES, default=None,
                     help="which place box a detector-fed policy is fed (skills.policy.occp.boxes; default: the rule "

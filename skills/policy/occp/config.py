@@ -83,9 +83,10 @@ class PolicyTrainConfig:
     demonstrations with `steps_per_demo` samples each. The learning rate and batch were chosen on
     the pick-place data: with 5e-4 and 32 samples a batch, the mixture's NLL fell so slowly that
     after 3 epochs the policy's action barely depended on its inputs (benchmarks/skills/README.md).
-    With `modules` (e.g. ["place"]) only those control modules of a trained policy are trained, on
-    control embeddings of its frozen backbone computed once (`skills.policy.occp.feeds.EmbeddingFeed`);
-    a batch is then `demos_per_batch * steps_per_demo` samples."""
+    With `modules` (e.g. ["place"]) only those control modules of a trained policy are trained (or
+    all of them fresh, on another policy's backbone), on control embeddings of the frozen backbone
+    computed once (`skills.policy.occp.feeds.EmbeddingFeed`); a batch is then
+    `demos_per_batch * steps_per_demo` samples."""
 
     epochs: int = 10
     demos_per_batch: int = 8

@@ -33,12 +33,16 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     variant with `model_cfg`'s backbone shapes) those of the backbone alone, the control modules
     fresh; a resumed state overrides them. With `cfg.modules`, only those modules train, on the
     frozen backbone of `start` or `backbone`.
-    ValueError for `cfg.modules` without either or naming a module the variant does not have."""
+    ValueError for `cfg.modules` without either, naming a module the variant does not have, or,
+    on a `backbone` alone, leaving out one of the (fresh) modules."""
     from tqdm import tqdm
 
     if cfg.modules and ((start is None and backbone is None) or not set(cfg.modules) <= set(model_cfg.modules)):
-        raise ValueError(f"training only the modules {cfg.modules} needs a trained policy with them "
+        raise ValueError(f"training only the modules {cfg.modules} needs a trained policy or backbone "
                          f"(this variant has {list(model_cfg.modules)})")
+    if cfg.modules and start is None and set(cfg.modules) != set(model_cfg.modules):
+        raise ValueError(f"fresh control modules on a frozen backbone: train all of {list(model_cfg.modules)}, "
+                         f"not {cfg.modules}")
     out = Path(out_dir)
     torch.manual_seed(cfg.seed)
     model = PolicyNet(model_cfg)
