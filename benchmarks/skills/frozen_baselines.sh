@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # The four variants of the thesis' comparison (Tables 3.6 / 3.9) on the same visual features: the
 # frozen backbone of a trained policy, fresh control modules for each variant (train-policy
-# --backbone-from --modules), the same 40 epochs on the same samples, then 16 x 10 x 1 rollouts of
-# each (benchmarks/skills/run.py). What differs between the rows is only what the control modules
-# are fed: no box (mosaic), the detector's target box (mosaic-ctod), the detector's target and
-# place boxes to a reaching and a placing module (mosaic-cod), the simulator's boxes
-# (mosaic-cod-gt-bb). Resumable: rerun after a kill (a finished step is skipped; train-policy
-# resumes its own runs). Extra train-policy options for mosaic-cod-p (e.g. the blocks policy's
-# "--place-box held --only-boxed-places") go in COD_ARGS.
+# --backbone-from --modules), 40 epochs on the same episodes, then 16 x 10 x 1 rollouts of each
+# (benchmarks/skills/run.py). The rows differ in what the control modules are fed: no box
+# (mosaic), the detector's target box (mosaic-ctod), the detector's target and place boxes to a
+# reaching and a placing module (mosaic-cod; its grasp-phase samples train both modules, as for
+# every mosaic-cod policy), the simulator's boxes (mosaic-cod-gt-bb). Resumable: rerun after a
+# kill (a finished step is skipped; train-policy resumes its own runs). Extra train-policy
+# options for mosaic-cod-p alone (e.g. the blocks policy's "--place-box held
+# --only-boxed-places", which also leaves out some of its placing samples) go in COD_ARGS.
 #   bash benchmarks/skills/frozen_baselines.sh ENV BACKBONE COD OUT_PREFIX DATASET...
 set -euo pipefail
 env=$1 backbone=$2 cod=$3 prefix=$4
