@@ -100,7 +100,7 @@ def plan_and_execute(task: Task, planner: Planner, perception, policy, robot: st
     """Build the task's initial state as a scene, then perceive - plan - act - check until the goal holds.
 
     With `frames`, every step's front-camera image is appended to it (in the skills with the
-    ground-truth boxes drawn, not on the way back to the start pose)."""
+    ground-truth boxes drawn, on the way back to the start pose without boxes)."""
     from skills.sim import make_env
 
     towers, cubes = scene_from_task(task)
