@@ -769,3 +769,55 @@ def test_only_placing_samples_whose_place_box_misses_the_experts_place_are_off_p
         [np.nan] * 4,              # no place box
         [0.6, 0.6, 0.7, 0.7]], np.float32)], 1)
     np.testing.assert_array_equal(off_place(steps, fed), [False, False, True, True, True])
+
+
+class _CountingDetector:
+    """A stand-in detector whose boxes depend on the frame, the demonstration and a weight; it counts its calls."""
+
+    def __init__(self, weight: float):
+        from types import SimpleNamespace
+
+        self.config, self.calls = SimpleNamespace(classes=("target", "target-place")), 0
+        self.weight = torch.tensor([weight])
+
+    def state_dict(self):
+        return {"weight": self.weight}
+
+    def embed_demo(self, clip):
+        return clip.mean().reshape(1, 1)
+
+    def detect(self, image, embedding):
+        self.calls += 1
+        x = float(image.mean() + embedding.sum() + self.weight)
+        boxes = torch.tensor([[x, x, x + 2, x + 2], [x + 1, x, x + 3, x + 2]])
+        return [{"boxes": boxes, "labels": torch.tensor([1, 2]), "scores": torch.tensor([0.9, x % 1])}]
+
+
+def test_detector_boxes_are_cached_per_detector_and_samples_and_give_what_detecting_gives(tmp_path):
+    from skills.policy.occp.boxes import detector_boxes
+    from skills.policy.occp.data import PolicySteps
+
+    rng, n = np.random.default_rng(0), 6
+    steps = PolicySteps(rng.integers(0, 255, (n, 8, 8, 3), np.uint8), np.zeros((n, 2, 4), np.float32),
+                        np.zeros((n, 15), np.float32), np.zeros((n, 7), np.float32), np.tile([False, False, True], 2),
+                        np.zeros(n, np.int8), np.repeat([0, 1], 3), np.tile([0, 4, 8], 2),
+                        np.array(["a"] * 3 + ["b"] * 3), rng.integers(0, 255, (2, 4, 8, 8, 3), np.uint8),
+                        np.array(["a", "b"]))
+    detector = _CountingDetector(0.0)
+    for rule in ("each-step", "held"):
+        fresh = detector_boxes(steps, detector, place_box=rule)
+        assert detector.calls == 6
+        first = detector_boxes(steps, detector, place_box=rule, cache=tmp_path)
+        again = detector_boxes(steps, detector, place_box=rule, cache=tmp_path)
+        assert detector.calls == 12 - 6 * (rule == "held")  # the held rule reads the boxes cached for each-step
+        np.testing.assert_array_equal(first, fresh)
+        np.testing.assert_array_equal(again, fresh)
+        detector.calls = 0
+    assert not np.array_equal(detector_boxes(steps, detector, place_box="held"),
+                              detector_boxes(steps, detector, place_box="each-step"))  # the rules differ here
+    other = _CountingDetector(0.5)  # other weights: detected again
+    assert not np.array_equal(detector_boxes(steps, other, cache=tmp_path), fresh) and other.calls == 6
+    steps.images[0] += 1  # another frame: detected again
+    detector.calls = 0
+    detector_boxes(steps, detector, cache=tmp_path)
+    assert detector.calls == 6 and len(list(tmp_path.glob("boxes-*.npz"))) == 3

@@ -15,9 +15,9 @@ def add_parser(sub) -> None:
     p = add_subcommand(sub, "train-policy", "behaviour-clone a pick-and-place policy",
                        "Pair agent (UR5e) and demonstrator (Panda) episodes by command variation, render the frames "
                        "at the policy's rate from the stored states (cached in --cache), add the boxes the variant "
-                       "sees (the --cod detector's, or the ground truth for -gt-bb), train with the mixture's "
-                       "negative log-likelihood, and write OUT/config.json + OUT/model.safetensors (best "
-                       "validation loss). Resumes a run in OUT.")
+                       "sees (the --cod detector's, cached in --cache too, or the ground truth for -gt-bb), train "
+                       "with the mixture's negative log-likelihood, and write OUT/config.json + "
+                       "OUT/model.safetensors (best validation loss). Resumes a run in OUT.")
     p.add_argument("--variant", choices=list(VARIANTS), default="mosaic-cod", help="the policy (see skills.policy.occp)")
     p.add_argument("--env", choices=list(ENVS), required=True, help="the task the datasets hold")
     p.add_argument("--data", type=Path, nargs="+", required=True, metavar="DATASET",
@@ -41,7 +41,8 @@ def add_parser(sub) -> None:
     p.add_argument("--holdout-variations", default="", metavar="KEYS",
                    help="comma-separated variation keys validated on and never trained on (default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
-    p.add_argument("--cache", type=Path, default=Path("runs/policy-frames"), help="rendered frames, per dataset")
+    p.add_argument("--cache", type=Path, default=Path("runs/policy-frames"), 
+                   help="rendered frames, per dataset, and detector boxes, per detector and samples")
     p.add_argument("--render-workers", type=positive(int), default=1, metavar="N",
                    help="render the datasets not in --cache yet in N processes (one dataset each)")
     p.add_argument("--init-from", type=Path, default=None, metavar="DIR",
@@ -134,7 +135,7 @@ def run(args) -> int:
     if detector is not None:
         with tqdm(total=len(steps), desc="detector boxes", unit="frame") as bar:
             from skills.policy.occp.boxes import detector_boxes
-            boxes = detector_boxes(steps, detector, progress=bar.update, place_box=place_box)
+            boxes = detector_boxes(steps, detector, progress=bar.update, place_box=place_box, cache=args.cache)
     rendered = len(steps)
     if model_cfg.base == "mosaic-cod":
         steps, boxes = data.grasp_for_both_modules(steps, boxes)

@@ -8,10 +8,15 @@ only, "truth" feeds the simulator's box of the place instead (a diagnosis: the d
 box with a perfect place box)."""
 from __future__ import annotations
 
+import hashlib
+import io
+from pathlib import Path
+
 import numpy as np
 import torch
 
 BOX_CLASSES = ("target", "target-place")
+BOXES_VERSION = 1  # bump when detection or its read-out (`scored_boxes`) changes: cached boxes are detected again
 
 
 class HeldPlaceBox:
@@ -41,10 +46,36 @@ def scored_boxes(detector, image: np.ndarray, embedding: torch.Tensor) -> tuple[
     return boxes, np.array([top.get(name, none)[1] for name in BOX_CLASSES], np.float32)
 
 
-def detector_boxes(steps, detector, progress=None, place_box: str = "each-step") -> np.ndarray:
+def detector_boxes(steps, detector, progress=None, place_box: str = "each-step",
+                   cache: Path | None = None) -> np.ndarray:
     """(N, 2, 4) detected boxes of every sample of `steps`, the detector conditioned on one
     demonstration of the sample's variation (the first; embedded once per variation), the place
-    box by the rule `place_box`."""
+    box by the rule `place_box`. With `cache` (a folder), each frame's boxes and scores are kept in
+    `cache/boxes-<key>.npz`, the key a hash over the detector's weights and the frames and
+    demonstrations of `steps`: the same detector on the same samples detects once."""
+    file = cache / f"boxes-{_boxes_key(steps, detector)}.npz" if cache is not None else None
+    if file is not None and file.exists():
+        with np.load(file, allow_pickle=False) as f:
+            out, scores = f["boxes"], f["scores"]
+        if progress:
+            progress(len(steps))
+    else:
+        out, scores = _detect_all(steps, detector, progress)
+        if file is not None:
+            from planner.files import write_atomic
+
+            cache.mkdir(parents=True, exist_ok=True)
+            buffer = io.BytesIO()
+            np.savez(buffer, boxes=out, scores=scores)
+            write_atomic(file, buffer.getvalue())
+    if place_box == "held":
+        out = out.copy()
+        out[:, 1] = held_place_boxes(out[:, 1], scores[:, 1], steps)
+    return out
+
+
+def _detect_all(steps, detector, progress=None) -> tuple[np.ndarray, np.ndarray]:
+    """(N, 2, 4) boxes and (N, 2) scores of every sample of `steps` (see `detector_boxes`)."""
     embeddings = {}
     out = np.full((len(steps), 2, 4), np.nan, np.float32)
     scores = np.zeros((len(steps), 2), np.float32)
@@ -61,9 +92,22 @@ def detector_boxes(steps, detector, progress=None, place_box: str = "each-step")
         out[i], scores[i] = scored_boxes(detector, image, embeddings[variation])
         if progress:
             progress(1)
-    if place_box == "held":
-        out[:, 1] = held_place_boxes(out[:, 1], scores[:, 1], steps)
-    return out
+    return out, scores
+
+
+def _boxes_key(steps, detector) -> str:
+    """Hash over what `_detect_all` reads: the detector's weights and configuration, the samples'
+    frames and variations, the demonstrations and theirs."""
+    digest = hashlib.sha256(f"{BOXES_VERSION} {detector.config}".encode())
+    for name, tensor in sorted(detector.state_dict().items()):
+        digest.update(name.encode())
+        digest.update(tensor.detach().cpu().contiguous().numpy().tobytes())
+    for array in (steps.images, steps.demos):
+        digest.update(str(array.shape).encode())
+        digest.update(memoryview(np.ascontiguousarray(array)).cast("B"))
+    for names in (steps.variation, steps.demo_variation):
+        digest.update("\n".join(map(str, names)).encode() + b"\0")
+    return digest.hexdigest()[:16]
 
 
 def held_place_boxes(boxes: np.ndarray, scores: np.ndarray, steps) -> np.ndarray:
