@@ -8,8 +8,9 @@ in-distribution and out-of-distribution splits:
   length     plan length, mean ± std over solved problems (5.3, 5.8)
   expanded   expanded nodes, mean ± std, time-outs with their partial counts (5.4)
   rate       states evaluated per second of search, and per expansion, over solved problems
-and, where coverage differs, time and length again on the problems every configuration solved
-(the layout of Tables 5.7 / 5.8, which compare on the problems STRIPS-HGN solved).
+and, where coverage differs, time and length again on the problems every configuration solved,
+and with `solved_by` a configuration, on the problems it solved (Tables 5.7 / 5.8 compare h_add
+and STRIPS-HGN_1 on the problems HGN_1 trained on optimal labels solved).
 With reference logs (a folder of FD / Scorpion `*.log`, or their summary.csv):
   gap        plan length / optimal length, mean over solved problems
   vs-ref     for the same heuristic, our expansions and search time / the reference's
@@ -117,6 +118,16 @@ def commonly_solved(runs: list[dict]) -> list[dict]:
     return [r for r in runs if solved[r["problem"]] == configs]
 
 
+class UnknownConfiguration(ValueError):
+    """A configuration named for a table that no run has."""
+
+
+def solved_by(runs: list[dict], config: str) -> list[dict]:
+    """The runs on the problems that `config` solved."""
+    solved = {r["problem"] for r in runs if r["config"] == config and r["solved"]}
+    return [r for r in runs if r["problem"] in solved]
+
+
 def table(runs: list[dict], metric: str, sizes: list[int], configs: list[str]) -> list[list]:
     """Rows [size, value per configuration] (values as returned by cell_values)."""
     by_cell = defaultdict(list)
@@ -209,8 +220,10 @@ def _plots(runs, sizes, configs, out: Path) -> list[Path]:
 
 def write_report(results: Path, out: Path | None = None, reference: Path | None = None,
                  in_distribution: tuple[int, int] = (5, 10), title: str = "Heuristic benchmark",
-                 command: str | None = None, machine: str | None = None) -> Path:
-    """Write report.md, CSVs and plots for RESULTS/runs.jsonl; returns the report's path."""
+                 command: str | None = None, machine: str | None = None, solved_by_config: str | None = None) -> Path:
+    """Write report.md, CSVs and plots for RESULTS/runs.jsonl; returns the report's path. With
+    `solved_by_config`, time and length also on the problems that configuration solved;
+    UnknownConfiguration if no run has that configuration."""
     out = out or results
     out.mkdir(parents=True, exist_ok=True)
     runs, unreadable = read_runs(results / "runs.jsonl")
@@ -219,6 +232,8 @@ def write_report(results: Path, out: Path | None = None, reference: Path | None 
     latest = {(r["problem"], r["config"]): r for r in runs}  # a pair rerun after an error: its last line
     runs = [r for r in latest.values() if r.get("size") is not None]
     configs = sorted({r["config"] for r in runs}, key=config_order)
+    if solved_by_config is not None and solved_by_config not in configs:
+        raise UnknownConfiguration(f"no runs of configuration '{solved_by_config}' (there are: {', '.join(configs)})")
     sizes = sorted({r["size"] for r in runs})
     lo, hi = in_distribution
     splits = [("In-distribution", [n for n in sizes if lo <= n <= hi]),
@@ -250,12 +265,19 @@ def write_report(results: Path, out: Path | None = None, reference: Path | None 
                 for row in rows:
                     w.writerow([row[0]] + [x for v in row[1:] for x in
                                            ((v,) if metric == "coverage" else (v if v else ("", "")))])
-        common = commonly_solved([r for r in runs if r["size"] in split_sizes])
-        if 0 < len(common) < len([r for r in runs if r["size"] in split_sizes]):
+        split_runs = [r for r in runs if r["size"] in split_sizes]
+        subsets = [(commonly_solved(split_runs), "every configuration solved", "")]
+        if solved_by_config is not None:
+            subsets.append((solved_by(split_runs, solved_by_config), f"{solved_by_config} solved",
+                            " (Tables 5.7 / 5.8 layout)"))
+        for subset, which, layout in subsets:
+            if not 0 < len(subset) < len(split_runs):
+                continue
+            problems = len({r["problem"] for r in subset})
             for metric in ("time", "length"):
-                rows = table(common, metric, split_sizes, configs)
-                lines += [f"## {split}: {METRICS[metric][0]}, on the problems every configuration solved", "",
-                          f"{len(common) // max(len(configs), 1)} problems (Tables 5.7 / 5.8 layout).", ""]
+                rows = table(subset, metric, split_sizes, configs)
+                lines += [f"## {split}: {METRICS[metric][0]}, on the problems {which}", "",
+                          f"{problems} problems{layout}.", ""]
                 lines += markdown_table(rows, metric, configs) + [""]
     if reference is not None:
         ref = load_reference(reference)

@@ -21,7 +21,8 @@ MEANING = {
                 "the delete relaxation)",
     OUT_OF_MEMORY: "memory limit reached",
     OUT_OF_TIME: "time limit reached (statistics so far are still printed)",
-    BAD_INPUT: "bad input: unreadable, malformed or inconsistent PDDL or goal (one line: `FILE:LINE:COL: what`)",
+    BAD_INPUT: "bad input: an unreadable, malformed or inconsistent PDDL file, goal, problems or results folder, "
+               "or reference logs (one line: `FILE:LINE:COL: what` where the file has lines)",
     UNSUPPORTED: "unsupported PDDL requirement or construct",
     BAD_CHECKPOINT: "missing, corrupt or incompatible model checkpoint or training state "
                     "(or `--hgn-steps` outside the trained range)",

@@ -151,7 +151,7 @@ def test_report_has_the_thesis_tables_and_reference_comparison(tmp_path):
     total = text.split("## In-distribution: Total time (s), mean ± std")[1].split("##")[0]
     assert "| 5 | **2.500 ± 1.000** | 151.250 ± 148.750 |" in total  # search + 0.5 s; a time-out at the limit
     common = text.split("## In-distribution: Search time (s), mean ± std, on the problems every configuration solved")[1]
-    assert common.split("\n")[2] == "1 problems (Tables 5.7 / 5.8 layout)." and "| 5 | **1.000 ± 0.000** | 2.000 ± 0.000 |" in common
+    assert common.split("\n")[2] == "1 problems." and "| 5 | **1.000 ± 0.000** | 2.000 ± 0.000 |" in common
     assert "Out-of-distribution: Search time (s), mean ± std, on the problems" not in text  # none solved by all
     rate = text.split("## In-distribution: States evaluated per second of search, mean ± std")[1].split("##")[0]
     assert "| 5 | **33 ± 7** | 30 ± 0 |" in rate  # hadd: 40 / 1 s and 80 / 3 s; lmcut: 60 / 2 s (solved only)
@@ -191,3 +191,23 @@ def test_skills_table_labels_each_rows_gripper_rule():
     assert gripper_label({"variant": "mosaic-cod-p"}) == ", lift 0 cm"  # run before the hold existed
     assert gripper_label({"variant": "mosaic-ctod-p", "release_lift": None}) == ", gripper at mass > 0.5"
     assert gripper_label({"variant": "scripted expert", "release_lift": None}) == ""
+
+
+def test_report_compares_on_the_problems_one_configuration_solved_and_warns_of_unreadable_lines(tmp_path, capsys):
+    from benchmarks.report import UnknownConfiguration
+
+    runs = [run_line("bw-05-00", 5, "a", True, 10, 20, 1.0), run_line("bw-05-01", 5, "a", True, 12, 30, 2.0),
+            run_line("bw-05-00", 5, "b", True, 10, 10, 0.5), run_line("bw-05-01", 5, "b", False, None, 99, 0),
+            run_line("bw-05-00", 5, "c", False, None, 50, 0), run_line("bw-05-01", 5, "c", True, 14, 40, 3.0)]
+    lines = [json.dumps(r) + "\n" for r in runs]
+    (tmp_path / "runs.jsonl").write_text("".join(lines[:2]) + '{"problem": "bw-0\n' + "".join(lines[2:]))
+    text = write_report(tmp_path, solved_by_config="b").read_text()
+    assert "runs.jsonl: 1 line(s) could not be read and are left out" in capsys.readouterr().err
+    assert "on the problems every configuration solved" not in text  # none is
+    time = text.split("## In-distribution: Search time (s), mean ± std, on the problems b solved")[1].split("##")[0]
+    assert "1 problems (Tables 5.7 / 5.8 layout)." in time
+    assert "| 5 | 1.000 ± 0.000 | **0.500 ± 0.000** | 300.000 ± 0.000 |" in time  # c's time-out at the limit
+    length = text.split("## In-distribution: Plan length, mean ± std, on the problems b solved")[1].split("##")[0]
+    assert "| 5 | **10.00 ± 0.00** | **10.00 ± 0.00** | - |" in length
+    with pytest.raises(UnknownConfiguration, match="no runs of configuration 'd'"):
+        write_report(tmp_path, solved_by_config="d")

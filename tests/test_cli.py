@@ -48,6 +48,10 @@ def test_plan_file_is_written_and_validates(capsys, tmp_path):
     assert code == 0 and plan.read_text().endswith("; cost = 10 (unit cost)\n")
     code, out, _ = run(capsys, "validate", *bw("bw-05-00"), plan)
     assert code == 0 and out.strip() == "Plan valid, cost 10."
+    steps = [line for line in plan.read_text().splitlines() if not line.startswith(";")]
+    (tmp_path / "short.txt").write_text("\n".join(steps[:-1]) + "\n")  # the last action left out
+    code, out, _ = run(capsys, "validate", *bw("bw-05-00"), tmp_path / "short.txt")
+    assert code == exitcodes.INVALID_PLAN == 1 and "goal" in out.lower() and "valid, cost" not in out
 
 
 def test_exit_codes_for_each_outcome(capsys, tmp_path):
@@ -284,6 +288,26 @@ def test_usage_errors_exit_2_with_one_line_before_any_work(capsys, tmp_path, arg
     assert (code, out) == (exitcodes.USAGE, "")
     assert err.count("\n") == 1 and message in err
     assert not (tmp_path / "b" / "runs.jsonl").exists() and not (tmp_path / "d.hdf5").exists()
+
+
+def test_a_second_tamp_benchmark_on_one_results_folder_is_refused_before_any_run(capsys, tmp_path):
+    from benchmarks.runner import results_lock
+
+    (tmp_path / "p").mkdir()
+    (tmp_path / "p" / "domain.pddl").write_text(BLOCKS_DOMAIN.read_text())
+    (tmp_path / "p" / "bw-02-00.pddl").write_text((BAD / "problem.pddl").read_text())
+    with results_lock(tmp_path / "b"):  # as a running benchmark holds it
+        code, out, err = run(capsys, "benchmark", "--problems", tmp_path / "p", "--out", tmp_path / "b",
+                             "--heuristics", "blind")
+    assert code == exitcodes.USAGE and err.count("\n") == 1 and "another tamp benchmark is writing to" in err
+    assert not (tmp_path / "b" / "runs.jsonl").exists()
+
+
+def test_train_gnn_refuses_a_bad_init_from_before_generating_or_labelling(capsys, tmp_path):
+    code, out, err = run(capsys, "train-gnn", "--train-blocks", "3-4", "--per-size", "2", "--init-from",
+                         tmp_path / "notamodel", "--data", tmp_path / "data", "--out", tmp_path / "m")
+    assert code == exitcodes.BAD_CHECKPOINT and err.count("\n") == 1 and "notamodel" in err
+    assert not (tmp_path / "data").exists() and not (tmp_path / "m").exists()
 
 
 def test_benchmark_steps_beyond_the_trained_ones_are_a_checkpoint_error(capsys, tmp_path):

@@ -244,6 +244,12 @@ def test_impossible_goals_are_bad_input(goal, message, capsys):
     assert code == BAD_INPUT and message in err and err.count("\n") == 1
 
 
+def test_perceive_cubes_outside_the_colours_are_a_usage_error(capsys):
+    code = main(["perceive", "--perception", "ground-truth", "--cubes", "red,pink,blue"])
+    err = capsys.readouterr().err
+    assert code == USAGE and err.count("\n") == 1 and "--cubes:" in err and "pink" in err
+
+
 def test_perceive_prints_the_facts_and_the_problem(capsys):
     assert main(["perceive", "--perception", "ground-truth", "--cubes", "red,green,blue", "--seed", "2",
                  "--goal", "red on green, green on blue"]) == 0

@@ -137,6 +137,8 @@ def test_resuming_with_other_settings_is_refused(tmp_path):
     (["collect", "--episodes", "0", "--out", "x.hdf5"], 2, "finite number > 0"),
     (["collect", "--action-noise", "-0.1", "--out", "x.hdf5"], 2, "finite number >= 0"),
     (["collect", "--action-noise", "nan", "--out", "x.hdf5"], 2, "finite number >= 0"),
+    (["collect", "--episodes", "1", "--no-render"], 2, "collect needs --out DATASET.hdf5"),
+    (["collect", "replay", "{junk}", "--video", "out.txt"], 2, "--video out.txt: must end in .mp4 or .gif"),
 ])
 def test_collect_bad_input_is_one_line_and_a_distinct_exit_code(tmp_path, argv, code, message):
     junk = tmp_path / "junk.hdf5"

@@ -39,6 +39,9 @@ def add_parser(sub) -> None:
                    help="Fast Downward / Scorpion logs folder or summary.csv to compare against")
     r.add_argument("--in-distribution", type=size_range, default="5-10", help="sizes the models were trained on")
     r.add_argument("--title", default="Heuristic benchmark", help="the report's title")
+    r.add_argument("--solved-by", default=None, metavar="CONFIG",
+                   help="also time and plan length on the problems this configuration solved, e.g. "
+                        "hgn-blocksworld-opt@1 for the thesis' Tables 5.7 / 5.8 (default: none)")
     r.set_defaults(run=run_report)
 
 
@@ -72,7 +75,7 @@ def run(args) -> int:
 
 
 def run_report(args) -> int:
-    from benchmarks.report import write_report
+    from benchmarks.report import UnknownConfiguration, write_report
     from planner.errors import PlanningInputError
 
     if not (args.results / "runs.jsonl").exists():
@@ -81,7 +84,11 @@ def run_report(args) -> int:
         raise PlanningInputError("reference logs not found", str(args.reference))
     machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}"
     command = shlex.join(["tamp", *sys.argv[1:]]) if sys.argv[0].endswith("tamp") else None
-    report = write_report(args.results, args.report_out, args.reference,
-                          (min(args.in_distribution), max(args.in_distribution)), args.title, command, machine)
+    try:
+        report = write_report(args.results, args.report_out, args.reference,
+                              (min(args.in_distribution), max(args.in_distribution)), args.title, command, machine,
+                              args.solved_by)
+    except UnknownConfiguration as e:
+        raise UsageError(f"--solved-by: {e}") from None
     print(f"wrote {report}")
     return SUCCESS

@@ -4,7 +4,8 @@ from __future__ import annotations
 import random
 from pathlib import Path
 
-from tamp.arguments import add_plugin_arguments, add_subcommand, add_verbose, apply_verbose, plugin_context, positive
+from tamp.arguments import (UsageError, add_plugin_arguments, add_subcommand, add_verbose, apply_verbose, plugin_context,
+                            positive)
 from tamp.exitcodes import SUCCESS
 
 
@@ -53,7 +54,6 @@ def run(args) -> int:
 
 def _scene(args):
     from domains.blocksworld.tabletop import COLOURS, MAX_CUBES, MIN_CUBES, check_cubes
-    from planner.errors import PlanningInputError
     from skills.sim import make_env
 
     if args.dataset is not None:
@@ -72,7 +72,7 @@ def _scene(args):
     try:
         check_cubes(cubes)
     except ValueError as e:
-        raise PlanningInputError(str(e), "--cubes")
+        raise UsageError(f"--cubes: {e}")
     env = make_env("blocks", cubes=cubes, seed=args.seed, camera_size=args.camera_size)
     env.reset()
     hold = [0.0] * 6 + [-1.0]
