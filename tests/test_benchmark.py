@@ -211,3 +211,39 @@ def test_report_compares_on_the_problems_one_configuration_solved_and_warns_of_u
     assert "| 5 | **10.00 ± 0.00** | **10.00 ± 0.00** | - |" in length
     with pytest.raises(UnknownConfiguration, match="no runs of configuration 'd'"):
         write_report(tmp_path, solved_by_config="d")
+
+
+def test_plan_and_execute_scenes_are_fixed_by_seed_and_index_and_the_table_counts_them():
+    from benchmarks.plan_and_execute import run as pe
+
+    text, cubes = pe.scene_problem(0, 7, (3, 6))
+    assert pe.scene_problem(0, 7, (3, 6)) == (text, cubes) and pe.scene_problem(1, 7, (3, 6))[0] != text
+    for i in range(20):
+        text, cubes = pe.scene_problem(0, i, (4, 5))
+        assert 4 <= cubes <= 5
+    runs = [{"scene": "s0", "cubes": 3, "goal_reached": True, "executed": 2, "optimal_skills": 2, "not_as_expected": 0,
+             "plans": 1, "wall_s": 10.0},
+            {"scene": "s1", "cubes": 3, "goal_reached": False, "executed": 5, "optimal_skills": 3, "not_as_expected": 3,
+             "plans": 4, "wall_s": 30.0},
+            {"scene": "s2", "cubes": 4, "goal_reached": True, "executed": 4, "optimal_skills": 4, "not_as_expected": 0,
+             "plans": 1, "wall_s": 41.0}]
+    assert pe.table(runs)[2:] == ["| 3 | 2 | 50% | 7 / 5 | 3 | 2.5 | 20 |", "| 4 | 1 | 100% | 4 / 4 | 0 | 1.0 | 41 |",
+                                  "| all | 3 | 67% | 11 / 9 | 3 | 2.0 | 27 |"]
+
+
+def test_plan_and_execute_scene_problems_are_tabletop_scenes_with_a_reachable_goal(tmp_path):
+    from benchmarks.plan_and_execute import run as pe
+    from domains import BLOCKSWORLD_DOMAIN
+    from planner import load_task
+    from planner.heuristics import make_heuristic
+    from planner.search import search
+    from tamp.pipeline import scene_from_task
+
+    for i in range(5):
+        text, cubes = pe.scene_problem(3, i, (3, 6))
+        (tmp_path / f"s{i}.pddl").write_text(text)
+        task = load_task(BLOCKSWORLD_DOMAIN, tmp_path / f"s{i}.pddl")
+        towers, names = scene_from_task(task)
+        assert len(names) == cubes and sum(map(len, towers)) == cubes
+        result = search(task, make_heuristic("lmcut", task), "astar")
+        assert result.solved and len(result.plan) >= 2  # the goal differs from the start
