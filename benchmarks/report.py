@@ -272,12 +272,16 @@ def write_report(results: Path, out: Path | None = None, reference: Path | None 
                             " (Tables 5.7 / 5.8 layout)"))
         for subset, which, layout in subsets:
             if not 0 < len(subset) < len(split_runs):
+                if layout:  # asked for: say why there is no table
+                    lines += [f"## {split}: on the problems {which}", "",
+                              f"{'All' if subset else 'None'} of this split's problems: "
+                              + ("the tables above are that layout." if subset else "no table."), ""]
                 continue
             problems = len({r["problem"] for r in subset})
             for metric in ("time", "length"):
                 rows = table(subset, metric, split_sizes, configs)
                 lines += [f"## {split}: {METRICS[metric][0]}, on the problems {which}", "",
-                          f"{problems} problems{layout}.", ""]
+                          f"{problems} problems" + (f"{layout}. {NOTES[metric]}" if layout else "."), ""]
                 lines += markdown_table(rows, metric, configs) + [""]
     if reference is not None:
         ref = load_reference(reference)

@@ -205,10 +205,12 @@ def test_report_compares_on_the_problems_one_configuration_solved_and_warns_of_u
     assert "runs.jsonl: 1 line(s) could not be read and are left out" in capsys.readouterr().err
     assert "on the problems every configuration solved" not in text  # none is
     time = text.split("## In-distribution: Search time (s), mean ± std, on the problems b solved")[1].split("##")[0]
-    assert "1 problems (Tables 5.7 / 5.8 layout)." in time
+    assert "1 problems (Tables 5.7 / 5.8 layout). A time-out counts at the time limit" in time
     assert "| 5 | 1.000 ± 0.000 | **0.500 ± 0.000** | 300.000 ± 0.000 |" in time  # c's time-out at the limit
     length = text.split("## In-distribution: Plan length, mean ± std, on the problems b solved")[1].split("##")[0]
     assert "| 5 | **10.00 ± 0.00** | **10.00 ± 0.00** | - |" in length
+    assert "on the problems a solved\n\nAll of this split's problems: the tables above are that layout." in \
+        write_report(tmp_path, solved_by_config="a").read_text()
     with pytest.raises(UnknownConfiguration, match="no runs of configuration 'd'"):
         write_report(tmp_path, solved_by_config="d")
 
@@ -221,14 +223,34 @@ def test_plan_and_execute_scenes_are_fixed_by_seed_and_index_and_the_table_count
     for i in range(20):
         text, cubes = pe.scene_problem(0, i, (4, 5))
         assert 4 <= cubes <= 5
-    runs = [{"scene": "s0", "cubes": 3, "goal_reached": True, "executed": 2, "optimal_skills": 2, "not_as_expected": 0,
-             "plans": 1, "wall_s": 10.0},
-            {"scene": "s1", "cubes": 3, "goal_reached": False, "executed": 5, "optimal_skills": 3, "not_as_expected": 3,
-             "plans": 4, "wall_s": 30.0},
-            {"scene": "s2", "cubes": 4, "goal_reached": True, "executed": 4, "optimal_skills": 4, "not_as_expected": 0,
-             "plans": 1, "wall_s": 41.0}]
-    assert pe.table(runs)[2:] == ["| 3 | 2 | 50% | 7 / 5 | 3 | 2.5 | 20 |", "| 4 | 1 | 100% | 4 / 4 | 0 | 1.0 | 41 |",
-                                  "| all | 3 | 67% | 11 / 9 | 3 | 2.0 | 27 |"]
+    runs = [{"scene": "s0", "cubes": 3, "goal_reached": True, "goal_true": True, "executed": 2, "optimal_skills": 2,
+             "not_as_expected": 0, "plans": 1, "wall_s": 10.0},
+            {"scene": "s1", "cubes": 3, "goal_reached": False, "goal_true": False, "executed": 5, "optimal_skills": 3,
+             "not_as_expected": 3, "plans": 4, "wall_s": 30.0},
+            {"scene": "s2", "cubes": 4, "goal_reached": True, "goal_true": True, "executed": 5, "optimal_skills": 4,
+             "not_as_expected": 1, "plans": 2, "wall_s": 41.0},
+            {"scene": "s3", "cubes": 4, "goal_reached": True, "goal_true": False, "executed": 4, "optimal_skills": 4,
+             "not_as_expected": 0, "plans": 1, "wall_s": 35.0}]  # a perception that saw the goal wrongly
+    assert pe.table(runs)[2:] == ["| 3 | 2 | 50% | 50% | 2 / 2 | 3 | 2.5 | 20 |",
+                                  "| 4 | 2 | 50% | 100% | 5 / 4 | 1 | 1.5 | 38 |",
+                                  "| all | 4 | 50% | 75% | 7 / 6 | 4 | 2.0 | 29 |"]
+
+
+def test_plan_and_execute_benchmark_resumes_and_refuses_other_settings(tmp_path, capsys):
+    import argparse
+
+    from benchmarks.plan_and_execute import run as pe
+
+    args = argparse.Namespace(perception="ground-truth", perception_model=None, skills="scripted", skills_model=None,
+                              seed=0, cubes=(3, 3), scenes=1, workers=1, out=tmp_path / "pe")
+    (first,) = pe.run(args)
+    assert first["goal_true"] and first["goal_reached"] and first["executed"] == first["optimal_skills"] >= 1
+    assert first["not_as_expected"] == 0 and first["plans"] == 1
+    assert pe.run(args) == []  # finished: nothing runs again
+    table = pe.write_table(args.out, "test machine").read_text()
+    assert "| all | 1 | 100% | 100% |" in table and "3-3 cubes, seed 0" in table
+    with pytest.raises(SystemExit, match="holds a run with other settings"):
+        pe.run(argparse.Namespace(**{**vars(args), "skills": "occp"}))
 
 
 def test_plan_and_execute_scene_problems_are_tabletop_scenes_with_a_reachable_goal(tmp_path):

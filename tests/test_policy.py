@@ -821,3 +821,17 @@ def test_detector_boxes_are_cached_per_detector_and_samples_and_give_what_detect
     detector.calls = 0
     detector_boxes(steps, detector, cache=tmp_path)
     assert detector.calls == 6 and len(list(tmp_path.glob("boxes-*.npz"))) == 3
+    steps.demos[1] += 1  # another demonstration: detected again
+    counted = []
+    detector_boxes(steps, detector, cache=tmp_path, progress=counted.append)
+    assert detector.calls == 12 and sum(counted) == 6
+    counted.clear()  # from the cache: the progress counts every sample at once
+    detector_boxes(steps, detector, cache=tmp_path, progress=counted.append)
+    assert detector.calls == 12 and counted == [6]
+    for file in tmp_path.glob("boxes-*.npz"):
+        file.write_bytes(b"torn")  # a file that does not read: detected again, and rewritten
+    redone = detector_boxes(steps, detector, cache=tmp_path)
+    assert detector.calls == 18
+    np.testing.assert_array_equal(redone, detector_boxes(steps, detector))
+    assert len(list(tmp_path.glob("boxes-*.npz"))) == 4 and detector_boxes(steps, detector, cache=tmp_path) is not None
+    assert detector.calls == 24  # the rewritten file served the last call

@@ -31,6 +31,16 @@ def random_state(blocks: list[str], rng: random.Random) -> Towers:
     return [order[a:b] for a, b in zip([0] + cuts, cuts + [n])]
 
 
+def random_problem(name: str, blocks: list[str], rng: random.Random) -> str:
+    """A problem over `blocks`: a start and a goal state drawn uniformly (`random_state`), the goal
+    redrawn while it equals the start, the goal naming every block's position."""
+    init = random_state(blocks, rng)
+    goal = random_state(blocks, rng)
+    while sorted(map(tuple, goal)) == sorted(map(tuple, init)):
+        goal = random_state(blocks, rng)
+    return problem_pddl(name, init, goal)
+
+
 def generate(out_dir: str | Path, sizes, per_size: int, seed: int) -> list[Path]:
     """Write bw-NN-KK.pddl for each size and index (and domain.pddl) into out_dir.
 
@@ -44,12 +54,7 @@ def generate(out_dir: str | Path, sizes, per_size: int, seed: int) -> list[Path]
     for n in sizes:
         blocks = [f"b{i}" for i in range(1, n + 1)]
         for k in range(per_size):
-            rng = random.Random(f"{seed}-{n}-{k}")
-            init = random_state(blocks, rng)
-            goal = random_state(blocks, rng)
-            while sorted(map(tuple, goal)) == sorted(map(tuple, init)):
-                goal = random_state(blocks, rng)
             path = out / f"bw-{n:02d}-{k:02d}.pddl"
-            write_atomic(path, problem_pddl(path.stem, init, goal), keep_identical=True)
+            write_atomic(path, random_problem(path.stem, blocks, random.Random(f"{seed}-{n}-{k}")), keep_identical=True)
             written.append(path)
     return written

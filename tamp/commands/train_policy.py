@@ -41,7 +41,7 @@ def add_parser(sub) -> None:
     p.add_argument("--holdout-variations", default="", metavar="KEYS",
                    help="comma-separated variation keys validated on and never trained on (default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
-    p.add_argument("--cache", type=Path, default=Path("runs/policy-frames"), 
+    p.add_argument("--cache", type=Path, default=Path("runs/policy-frames"),
                    help="rendered frames, per dataset, and detector boxes, per detector and samples")
     p.add_argument("--render-workers", type=positive(int), default=1, metavar="N",
                    help="render the datasets not in --cache yet in N processes (one dataset each)")

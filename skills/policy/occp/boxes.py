@@ -10,13 +10,13 @@ from __future__ import annotations
 
 import hashlib
 import io
+import sys
 from pathlib import Path
 
 import numpy as np
 import torch
 
 BOX_CLASSES = ("target", "target-place")
-BOXES_VERSION = 1  # bump when detection or its read-out (`scored_boxes`) changes: cached boxes are detected again
 
 
 class HeldPlaceBox:
@@ -51,12 +51,11 @@ def detector_boxes(steps, detector, progress=None, place_box: str = "each-step",
     """(N, 2, 4) detected boxes of every sample of `steps`, the detector conditioned on one
     demonstration of the sample's variation (the first; embedded once per variation), the place
     box by the rule `place_box`. With `cache` (a folder), each frame's boxes and scores are kept in
-    `cache/boxes-<key>.npz`, the key a hash over the detector's weights and the frames and
-    demonstrations of `steps`: the same detector on the same samples detects once."""
+    `cache/boxes-<key>.npz` (see `_boxes_key`): the same detector on the same samples detects once."""
     file = cache / f"boxes-{_boxes_key(steps, detector)}.npz" if cache is not None else None
-    if file is not None and file.exists():
-        with np.load(file, allow_pickle=False) as f:
-            out, scores = f["boxes"], f["scores"]
+    cached = _cached_boxes(file, len(steps))
+    if cached is not None:
+        out, scores = cached
         if progress:
             progress(len(steps))
     else:
@@ -72,6 +71,18 @@ def detector_boxes(steps, detector, progress=None, place_box: str = "each-step",
         out = out.copy()
         out[:, 1] = held_place_boxes(out[:, 1], scores[:, 1], steps)
     return out
+
+
+def _cached_boxes(file: Path | None, n: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """(boxes, scores) of `n` samples from `file`, or None where there is none that reads right."""
+    if file is None or not file.exists():
+        return None
+    try:
+        with np.load(file, allow_pickle=False) as f:
+            boxes, scores = f["boxes"], f["scores"]
+    except (OSError, ValueError, KeyError):  # a torn or foreign file: detected again
+        return None
+    return (boxes, scores) if boxes.shape == (n, 2, 4) and scores.shape == (n, 2) else None
 
 
 def _detect_all(steps, detector, progress=None) -> tuple[np.ndarray, np.ndarray]:
@@ -96,9 +107,17 @@ def _detect_all(steps, detector, progress=None) -> tuple[np.ndarray, np.ndarray]
 
 
 def _boxes_key(steps, detector) -> str:
-    """Hash over what `_detect_all` reads: the detector's weights and configuration, the samples'
-    frames and variations, the demonstrations and theirs."""
-    digest = hashlib.sha256(f"{BOXES_VERSION} {detector.config}".encode())
+    """Hash over what the boxes depend on: the detector's weights and configuration, the samples'
+    frames and variations, the demonstrations and theirs, the torch and torchvision versions and
+    the source of the detection code (this module, the detector's model and its read-out)."""
+    import torchvision
+
+    import perception.cod.evaluate
+    import perception.cod.model
+
+    digest = hashlib.sha256(f"{detector.config} {torch.__version__} {torchvision.__version__}".encode())
+    for module in (sys.modules[__name__], perception.cod.model, perception.cod.evaluate):
+        digest.update(Path(module.__file__).read_bytes())
     for name, tensor in sorted(detector.state_dict().items()):
         digest.update(name.encode())
         digest.update(tensor.detach().cpu().contiguous().numpy().tobytes())
