@@ -269,3 +269,16 @@ def test_plan_and_execute_scene_problems_are_tabletop_scenes_with_a_reachable_go
         assert len(names) == cubes and sum(map(len, towers)) == cubes
         result = search(task, make_heuristic("lmcut", task), "astar")
         assert result.solved and len(result.plan) >= 2  # the goal differs from the start
+
+
+def test_a_skills_row_is_labelled_with_its_detector_once_another_has_replaced_it(tmp_path):
+    from benchmarks.skills.run import boxes_label
+
+    (tmp_path / "cod").mkdir()
+    (tmp_path / "cod" / "config.json").write_text(json.dumps({"weights_sha256": "abcdef0123"}))
+    row = {"detector": {"path": str(tmp_path / "cod"), "weights_sha256": "abcdef0123"}}
+    assert boxes_label(row) == ""  # the same detector is still there
+    (tmp_path / "cod" / "config.json").write_text(json.dumps({"weights_sha256": "99999999"}))
+    assert boxes_label(row) == ", boxes of cod @ abcdef01"
+    assert boxes_label({**row, "boxes": "boxes of cod-blocks at 8d8458f"}) == ", boxes of cod-blocks at 8d8458f"
+    assert boxes_label({}) == ""

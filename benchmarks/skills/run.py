@@ -116,7 +116,9 @@ def run(args) -> Path:
     if place_box != trained_rule:
         name += f"-{place_box}-place-box"
     result.update(release_lift=lift if held else None, place_box=place_box if config.get("cod") else None)
-    result.update(policy=str(args.policy), variant=variant,
+    if config.get("cod"):  # which detector fed the boxes, so that a later one is seen in the table
+        result["detector"] = {"path": config["cod"], "weights_sha256": weights_sha256(Path(config["cod"]))}
+    result.update(policy=str(args.policy), variant=variant, weights_sha256=config.get("weights_sha256"),
                   env=args.env, cubes=cubes if args.env == "blocks" else None, seed=args.seed,
                   command=f"python benchmarks/skills/run.py {' '.join(sys.argv[1:])}",
                   machine=f"{platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__}, CPU only, "
@@ -126,6 +128,25 @@ def run(args) -> Path:
     path = args.out / f"{name}-{args.env}.json"
     path.write_text(json.dumps(result, indent=1) + "\n")
     return path
+
+
+def weights_sha256(checkpoint: Path) -> str | None:
+    """The `weights_sha256` a checkpoint's config.json records (None where it has none)."""
+    try:
+        return json.loads((checkpoint / "config.json").read_text()).get("weights_sha256")
+    except (OSError, ValueError):
+        return None
+
+
+def boxes_label(result: dict) -> str:
+    """", boxes of PATH @ SHA" where the detector a row was fed has been replaced at its path since:
+    written by the run (the `detector` it recorded), or by hand into older rows (`boxes`)."""
+    if result.get("boxes"):
+        return f", {result['boxes']}"
+    detector = result.get("detector")
+    if not detector or weights_sha256(Path(detector["path"])) == detector["weights_sha256"]:
+        return ""
+    return f", boxes of {Path(detector['path']).name} @ {(detector['weights_sha256'] or '?')[:8]}"
 
 
 def draws_release(variant: str) -> bool:
@@ -169,8 +190,9 @@ def table(results_dir: Path) -> list[str]:
              "release (`--release-lift`; 0 cm in the runs made before the hold existed; before commit 80f29c7 "
              "only mosaic-cod drew its gripper events, the other variants closed where more than half the "
              "mixture's mass was on closing: \"gripper at mass > 0.5\"). \"boxes of "
-             "...\": the detector a row's policy was fed, where the shipped one has replaced it since (a label "
-             "written into that row's JSON then, not by this script). \"held place box\": the policy was fed the "
+             "...\": the detector a row's policy was fed, where another has replaced it at that path since (the "
+             "run records the detector's weights; rows older than that record carry a label written by hand). "
+             "\"held place box\": the policy was fed the "
              "detector's most confident place box of the frames before the grasp, kept from the grasp on "
              "(`--place-box`, by default the rule the checkpoint was trained with).", ""]
     for env in THESIS:
@@ -181,7 +203,7 @@ def table(results_dir: Path) -> list[str]:
                   "| policy | variant | variations x episodes x repeats | " + " | ".join(HEADS) + " |",
                   "|---|---|---|" + "---|" * len(HEADS)]
         for r in mine:
-            variant = r["variant"] + gripper_label(r) + (f", {r['boxes']}" if r.get("boxes") else "") \
+            variant = r["variant"] + gripper_label(r) + boxes_label(r) \
                 + (f", {r['place_box']} place box" if r.get("place_box") in ("held", "truth") else "")
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "
