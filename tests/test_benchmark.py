@@ -282,3 +282,10 @@ def test_a_skills_row_is_labelled_with_its_detector_once_another_has_replaced_it
     assert boxes_label(row) == ", boxes of cod @ abcdef01"
     assert boxes_label({**row, "boxes": "boxes of cod-blocks at 8d8458f"}) == ", boxes of cod-blocks at 8d8458f"
     assert boxes_label({}) == ""
+    import hashlib
+
+    from benchmarks.skills.run import weights_sha256
+    (tmp_path / "cod" / "config.json").write_text(json.dumps({"format": "cod/1"}))  # written before the record
+    (tmp_path / "cod" / "model.safetensors").write_bytes(b"weights")
+    assert weights_sha256(tmp_path / "cod") == hashlib.sha256(b"weights").hexdigest()
+    assert weights_sha256(tmp_path / "none") is None

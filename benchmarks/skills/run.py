@@ -131,9 +131,15 @@ def run(args) -> Path:
 
 
 def weights_sha256(checkpoint: Path) -> str | None:
-    """The `weights_sha256` a checkpoint's config.json records (None where it has none)."""
+    """SHA-256 of a checkpoint's weights: the one its config.json records, else of its
+    model.safetensors (checkpoints written before configs recorded it); None where neither is."""
+    import hashlib
+
+    from planner.checkpoints import weights_file
+
     try:
-        return json.loads((checkpoint / "config.json").read_text()).get("weights_sha256")
+        recorded = json.loads((checkpoint / "config.json").read_text()).get("weights_sha256")
+        return recorded or hashlib.sha256(weights_file(checkpoint).read_bytes()).hexdigest()
     except (OSError, ValueError):
         return None
 
