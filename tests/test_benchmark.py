@@ -234,6 +234,7 @@ def test_plan_and_execute_scenes_are_fixed_by_seed_and_index_and_the_table_count
     assert pe.table(runs)[2:] == ["| 3 | 2 | 50% | 50% | 2 / 2 | 3 | 2.5 | 20 |",
                                   "| 4 | 2 | 50% | 100% | 5 / 4 | 1 | 1.5 | 38 |",
                                   "| all | 4 | 50% | 75% | 7 / 6 | 4 | 2.0 | 29 |"]
+    assert pe.table(runs[1:2])[2] == "| 3 | 1 | 0% | 0% | - | 3 | 4.0 | 30 |"  # no goal reached: no ratio
 
 
 def test_plan_and_execute_benchmark_resumes_and_refuses_other_settings(tmp_path, capsys):

@@ -178,7 +178,8 @@ def table(runs: list[dict]) -> list[str]:
         reached = [r for r in rows if r["goal_true"]]
         executed, optimal = sum(r["executed"] for r in reached), sum(r["optimal_skills"] for r in reached)
         lines.append(f"| {name} | {len(rows)} | {len(reached) / len(rows):.0%} | "
-                     f"{sum(r['goal_reached'] for r in rows) / len(rows):.0%} | {executed} / {optimal} | "
+                     f"{sum(r['goal_reached'] for r in rows) / len(rows):.0%} | "
+                     f"{f'{executed} / {optimal}' if reached else '-'} | "
                      f"{sum(r['not_as_expected'] for r in rows)} | {sum(r['plans'] for r in rows) / len(rows):.1f} | "
                      f"{sum(r['wall_s'] for r in rows) / len(rows):.0f} |")
     return lines
