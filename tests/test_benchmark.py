@@ -247,6 +247,7 @@ def test_plan_and_execute_benchmark_resumes_and_refuses_other_settings(tmp_path,
     (first,) = pe.run(args)
     assert first["goal_true"] and first["goal_reached"] and first["executed"] == first["optimal_skills"] >= 1
     assert first["not_as_expected"] == 0 and first["plans"] == 1
+    assert first["true_end_state"] == "goal"
     assert pe.run(args) == []  # finished: nothing runs again
     table = pe.write_table(args.out, "test machine").read_text()
     assert "| all | 1 | 100% | 100% |" in table and "3-3 cubes, seed 0" in table
@@ -270,6 +271,11 @@ def test_plan_and_execute_scene_problems_are_tabletop_scenes_with_a_reachable_go
         assert len(names) == cubes and sum(map(len, towers)) == cubes
         result = search(task, make_heuristic("lmcut", task), "astar")
         assert result.solved and len(result.plan) >= 2  # the goal differs from the start
+    planner = lambda t: search(t, make_heuristic("lmcut", t), "astar")
+    start, goal = {task.facts[i] for i in task.init}, {task.facts[i] for i in task.goal}
+    assert pe._end_state(task, planner, start, goal) == "solvable"
+    assert pe._end_state(task, planner, goal | {"(handempty)"}, goal) == "goal"
+    assert pe._end_state(task, planner, start | {"(on-table purple)"}, goal) == "outside the task"
 
 
 def test_a_skills_row_is_labelled_with_its_detector_once_another_has_replaced_it(tmp_path):

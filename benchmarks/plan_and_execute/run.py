@@ -12,7 +12,9 @@ finished scene appends one JSON line to OUT/runs.jsonl, so a rerun resumes where
 with its error and run again); OUT/settings.json holds the run's settings, and a rerun with
 others into the same OUT is refused. OUT/table.md is rebuilt from every line there.
 Counted per scene: the goal reached as the run's perception saw it and as the simulator's true
-state has it (they differ only for a learned perception), the skills executed against the
+state has it (they differ only for a learned perception), what that true state is where the
+goal does not hold (a plan from it exists or not, or no grounded state has its facts), the
+skills executed against the
 optimal plan's (its pick-and-place pairs from the true start), those not as expected (each
 followed by a re-plan), the plans made and the wall time.
 """
@@ -91,11 +93,25 @@ def _run_scene(problem: str, cubes: int, index: int, opts: dict) -> dict:
     run = plan_and_execute(task, planner, perception, policy, seed=seed, log=lambda line: None)
     goal = {task.facts[i] for i in task.goal}
     return {"scene": Path(problem).stem, "cubes": cubes, "goal_reached": run.goal_reached,
-            "goal_true": goal <= perception.truth, "executed": len(run.skills),
+            "goal_true": goal <= perception.truth, "true_end_state": _end_state(task, planner, perception.truth, goal),
+            "executed": len(run.skills),
             "optimal_skills": len(skill_commands(optimal.plan)),
             "not_as_expected": sum(not s.as_expected for s in run.skills), "plans": len(run.plans),
             "steps": sum(s.outcome.steps for s in run.skills), "reason": run.reason,
             "wall_s": round(time.perf_counter() - start, 1)}
+
+
+def _end_state(task, planner, truth: set[str], goal: set[str]) -> str:
+    """What the simulator's true state at the end is: "goal", "solvable" (a plan to the goal
+    exists from it), "unsolvable", or "outside the task" (facts no grounded state has, e.g. a
+    cube off the table)."""
+    if goal <= truth:
+        return "goal"
+    try:
+        start = task.with_init(truth)
+    except KeyError:
+        return "outside the task"
+    return "solvable" if planner(start).solved else "unsolvable"
 
 
 def run(args) -> list[dict]:
@@ -206,7 +222,9 @@ def write_table(out: Path, machine: str) -> Path:
     if failed:
         text += ["Scenes whose goal does not hold in the true state at the end:", ""]
         text += [f"- {r['scene']} ({r['cubes']} cubes, {r['executed']} skills for {r['optimal_skills']}): "
-                 + (r["reason"] or "the perception saw the goal reached") for r in failed]
+                 + (r["reason"] or "the perception saw the goal reached")
+                 + (f"; the true state at the end: {r['true_end_state']}" if "true_end_state" in r else "")
+                 for r in failed]
         text.append("")
     if errors:
         text += ["Scenes that raised (run again on a rerun):", ""] + [f"- {s}: {e}" for s, e in sorted(errors.items())]
