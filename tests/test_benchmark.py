@@ -273,7 +273,7 @@ def test_plan_and_execute_scene_problems_are_tabletop_scenes_with_a_reachable_go
         assert result.solved and len(result.plan) >= 2  # the goal differs from the start
     planner = lambda t: search(t, make_heuristic("lmcut", t), "astar")
     start, goal = {task.facts[i] for i in task.init}, {task.facts[i] for i in task.goal}
-    assert pe._end_state(task, planner, start, goal) == "solvable"
+    assert pe._end_state(task, planner, start, goal) == "solved"
     assert pe._end_state(task, planner, goal | {"(handempty)"}, goal) == "goal"
     assert pe._end_state(task, planner, start | {"(on-table purple)"}, goal) == "outside the task"
 
@@ -289,6 +289,8 @@ def test_a_skills_row_is_labelled_with_its_detector_once_another_has_replaced_it
     assert boxes_label(row) == ", boxes of cod @ abcdef01"
     assert boxes_label({**row, "boxes": "boxes of cod-blocks at 8d8458f"}) == ", boxes of cod-blocks at 8d8458f"
     assert boxes_label({}) == ""
+    assert boxes_label({"detector": {"path": str(tmp_path / "gone"), "weights_sha256": "ab"}}) == \
+        f", boxes of {tmp_path / 'gone'} (not found now)"
     import hashlib
 
     from benchmarks.skills.run import weights_sha256

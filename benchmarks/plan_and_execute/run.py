@@ -13,7 +13,7 @@ with its error and run again); OUT/settings.json holds the run's settings, and a
 others into the same OUT is refused. OUT/table.md is rebuilt from every line there.
 Counted per scene: the goal reached as the run's perception saw it and as the simulator's true
 state has it (they differ only for a learned perception), what that true state is where the
-goal does not hold (a plan from it exists or not, or no grounded state has its facts), the
+goal does not hold (whether a plan from it exists, or no grounded state has its facts), the
 skills executed against the
 optimal plan's (its pick-and-place pairs from the true start), those not as expected (each
 followed by a re-plan), the plans made and the wall time.
@@ -91,6 +91,7 @@ def _run_scene(problem: str, cubes: int, index: int, opts: dict) -> dict:
         raise RuntimeError(f"no optimal plan from the true start ({optimal.status})")
     start = time.perf_counter()
     run = plan_and_execute(task, planner, perception, policy, seed=seed, log=lambda line: None)
+    wall = round(time.perf_counter() - start, 1)
     goal = {task.facts[i] for i in task.goal}
     return {"scene": Path(problem).stem, "cubes": cubes, "goal_reached": run.goal_reached,
             "goal_true": goal <= perception.truth, "true_end_state": _end_state(task, planner, perception.truth, goal),
@@ -98,20 +99,20 @@ def _run_scene(problem: str, cubes: int, index: int, opts: dict) -> dict:
             "optimal_skills": len(skill_commands(optimal.plan)),
             "not_as_expected": sum(not s.as_expected for s in run.skills), "plans": len(run.plans),
             "steps": sum(s.outcome.steps for s in run.skills), "reason": run.reason,
-            "wall_s": round(time.perf_counter() - start, 1)}
+            "wall_s": wall}
 
 
 def _end_state(task, planner, truth: set[str], goal: set[str]) -> str:
-    """What the simulator's true state at the end is: "goal", "solvable" (a plan to the goal
-    exists from it), "unsolvable", or "outside the task" (facts no grounded state has, e.g. a
-    cube off the table)."""
+    """What the simulator's true state at the end is: "goal", "solved" (a plan to the goal
+    exists from it), the planner's status from it otherwise ("unsolvable", "timeout", ...), or
+    "outside the task" (facts no grounded state has)."""
     if goal <= truth:
         return "goal"
     try:
         start = task.with_init(truth)
     except KeyError:
         return "outside the task"
-    return "solvable" if planner(start).solved else "unsolvable"
+    return planner(start).status
 
 
 def run(args) -> list[dict]:

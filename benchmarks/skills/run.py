@@ -115,10 +115,12 @@ def run(args) -> Path:
     place_box = args.place_box or trained_rule
     if place_box != trained_rule:
         name += f"-{place_box}-place-box"
-    result.update(release_lift=lift if held else None, place_box=place_box if config.get("cod") else None)
+    sees_place_box = config.get("cod") and variant.startswith("mosaic-cod")  # mosaic-ctod has no place box
+    result.update(release_lift=lift if held else None, place_box=place_box if sees_place_box else None)
     if config.get("cod"):  # which detector fed the boxes, so that a later one is seen in the table
         result["detector"] = {"path": config["cod"], "weights_sha256": weights_sha256(Path(config["cod"]))}
-    result.update(policy=str(args.policy), variant=variant, weights_sha256=config.get("weights_sha256"),
+    result.update(policy=str(args.policy), variant=variant,
+                  weights_sha256=None if args.policy == "scripted" else weights_sha256(Path(args.policy)),
                   env=args.env, cubes=cubes if args.env == "blocks" else None, seed=args.seed,
                   command=f"python benchmarks/skills/run.py {' '.join(sys.argv[1:])}",
                   machine=f"{platform.machine()}, {os.cpu_count()} cores, torch {torch.__version__}, CPU only, "
@@ -150,9 +152,13 @@ def boxes_label(result: dict) -> str:
     if result.get("boxes"):
         return f", {result['boxes']}"
     detector = result.get("detector")
-    if not detector or weights_sha256(Path(detector["path"])) == detector["weights_sha256"]:
+    if not detector:
         return ""
-    return f", boxes of {Path(detector['path']).name} @ {(detector['weights_sha256'] or '?')[:8]}"
+    now = weights_sha256(Path(detector["path"]))
+    if now is None:
+        return f", boxes of {detector['path']} (not found now)"
+    return "" if now == detector["weights_sha256"] else \
+        f", boxes of {Path(detector['path']).name} @ {(detector['weights_sha256'] or '?')[:8]}"
 
 
 def draws_release(variant: str) -> bool:
