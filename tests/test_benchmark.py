@@ -234,6 +234,7 @@ def test_plan_and_execute_scenes_are_fixed_by_seed_and_index_and_the_table_count
     assert pe.table(runs)[2:] == ["| 3 | 2 | 50% | 50% | 2 / 2 | 3 | 2.5 | 20 |",
                                   "| 4 | 2 | 50% | 100% | 5 / 4 | 1 | 1.5 | 38 |",
                                   "| all | 4 | 50% | 75% | 7 / 6 | 4 | 2.0 | 29 |"]
+    assert pe.table(runs[1:2])[2] == "| 3 | 1 | 0% | 0% | - | 3 | 4.0 | 30 |"  # no goal reached: no ratio
 
 
 def test_plan_and_execute_benchmark_resumes_and_refuses_other_settings(tmp_path, capsys):
@@ -246,6 +247,7 @@ def test_plan_and_execute_benchmark_resumes_and_refuses_other_settings(tmp_path,
     (first,) = pe.run(args)
     assert first["goal_true"] and first["goal_reached"] and first["executed"] == first["optimal_skills"] >= 1
     assert first["not_as_expected"] == 0 and first["plans"] == 1
+    assert first["true_end_state"] == "goal"
     assert pe.run(args) == []  # finished: nothing runs again
     table = pe.write_table(args.out, "test machine").read_text()
     assert "| all | 1 | 100% | 100% |" in table and "3-3 cubes, seed 0" in table
@@ -269,6 +271,11 @@ def test_plan_and_execute_scene_problems_are_tabletop_scenes_with_a_reachable_go
         assert len(names) == cubes and sum(map(len, towers)) == cubes
         result = search(task, make_heuristic("lmcut", task), "astar")
         assert result.solved and len(result.plan) >= 2  # the goal differs from the start
+    planner = lambda t: search(t, make_heuristic("lmcut", t), "astar")
+    start, goal = {task.facts[i] for i in task.init}, {task.facts[i] for i in task.goal}
+    assert pe._end_state(task, planner, start, goal) == "solved"
+    assert pe._end_state(task, planner, goal | {"(handempty)"}, goal) == "goal"
+    assert pe._end_state(task, planner, start | {"(on-table purple)"}, goal) == "outside the task"
 
 
 def test_a_skills_row_is_labelled_with_its_detector_once_another_has_replaced_it(tmp_path):
@@ -282,6 +289,8 @@ def test_a_skills_row_is_labelled_with_its_detector_once_another_has_replaced_it
     assert boxes_label(row) == ", boxes of cod @ abcdef01"
     assert boxes_label({**row, "boxes": "boxes of cod-blocks at 8d8458f"}) == ", boxes of cod-blocks at 8d8458f"
     assert boxes_label({}) == ""
+    assert boxes_label({"detector": {"path": str(tmp_path / "gone"), "weights_sha256": "ab"}}) == \
+        f", boxes of {tmp_path / 'gone'} (not found now)"
     import hashlib
 
     from benchmarks.skills.run import weights_sha256

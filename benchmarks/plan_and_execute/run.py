@@ -12,7 +12,9 @@ finished scene appends one JSON line to OUT/runs.jsonl, so a rerun resumes where
 with its error and run again); OUT/settings.json holds the run's settings, and a rerun with
 others into the same OUT is refused. OUT/table.md is rebuilt from every line there.
 Counted per scene: the goal reached as the run's perception saw it and as the simulator's true
-state has it (they differ only for a learned perception), the skills executed against the
+state has it (they differ only for a learned perception), what that true state is where the
+goal does not hold (whether a plan from it exists, or no grounded state has its facts), the
+skills executed against the
 optimal plan's (its pick-and-place pairs from the true start), those not as expected (each
 followed by a re-plan), the plans made and the wall time.
 """
@@ -89,13 +91,28 @@ def _run_scene(problem: str, cubes: int, index: int, opts: dict) -> dict:
         raise RuntimeError(f"no optimal plan from the true start ({optimal.status})")
     start = time.perf_counter()
     run = plan_and_execute(task, planner, perception, policy, seed=seed, log=lambda line: None)
+    wall = round(time.perf_counter() - start, 1)
     goal = {task.facts[i] for i in task.goal}
     return {"scene": Path(problem).stem, "cubes": cubes, "goal_reached": run.goal_reached,
-            "goal_true": goal <= perception.truth, "executed": len(run.skills),
+            "goal_true": goal <= perception.truth, "true_end_state": _end_state(task, planner, perception.truth, goal),
+            "executed": len(run.skills),
             "optimal_skills": len(skill_commands(optimal.plan)),
             "not_as_expected": sum(not s.as_expected for s in run.skills), "plans": len(run.plans),
             "steps": sum(s.outcome.steps for s in run.skills), "reason": run.reason,
-            "wall_s": round(time.perf_counter() - start, 1)}
+            "wall_s": wall}
+
+
+def _end_state(task, planner, truth: set[str], goal: set[str]) -> str:
+    """What the simulator's true state at the end is: "goal", "solved" (a plan to the goal
+    exists from it), the planner's status from it otherwise ("unsolvable", "timeout", ...), or
+    "outside the task" (facts no grounded state has)."""
+    if goal <= truth:
+        return "goal"
+    try:
+        start = task.with_init(truth)
+    except KeyError:
+        return "outside the task"
+    return planner(start).status
 
 
 def run(args) -> list[dict]:
@@ -178,7 +195,8 @@ def table(runs: list[dict]) -> list[str]:
         reached = [r for r in rows if r["goal_true"]]
         executed, optimal = sum(r["executed"] for r in reached), sum(r["optimal_skills"] for r in reached)
         lines.append(f"| {name} | {len(rows)} | {len(reached) / len(rows):.0%} | "
-                     f"{sum(r['goal_reached'] for r in rows) / len(rows):.0%} | {executed} / {optimal} | "
+                     f"{sum(r['goal_reached'] for r in rows) / len(rows):.0%} | "
+                     f"{f'{executed} / {optimal}' if reached else '-'} | "
                      f"{sum(r['not_as_expected'] for r in rows)} | {sum(r['plans'] for r in rows) / len(rows):.1f} | "
                      f"{sum(r['wall_s'] for r in rows) / len(rows):.0f} |")
     return lines
@@ -205,7 +223,9 @@ def write_table(out: Path, machine: str) -> Path:
     if failed:
         text += ["Scenes whose goal does not hold in the true state at the end:", ""]
         text += [f"- {r['scene']} ({r['cubes']} cubes, {r['executed']} skills for {r['optimal_skills']}): "
-                 + (r["reason"] or "the perception saw the goal reached") for r in failed]
+                 + (r["reason"] or "the perception saw the goal reached")
+                 + (f"; the true state at the end: {r['true_end_state']}" if "true_end_state" in r else "")
+                 for r in failed]
         text.append("")
     if errors:
         text += ["Scenes that raised (run again on a rerun):", ""] + [f"- {s}: {e}" for s, e in sorted(errors.items())]
