@@ -145,6 +145,15 @@ def drop_torn_line(runs_file: Path) -> int:
     return len(data) - keep
 
 
+def append_line(runs_file: Path, line: dict) -> None:
+    """Append `line` as one JSON line to `runs_file`, on disk before this returns (a kill after it
+    loses nothing; one during it leaves a torn last line, see `drop_torn_line`)."""
+    with open(runs_file, "a") as f:
+        f.write(json.dumps(line) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+
+
 class ResultsBusy(Exception):
     """Another process holds a results folder's lock."""
 
@@ -184,10 +193,8 @@ def run_benchmark(problems_dir: Path, configs: list[Configuration], out: Path, t
     results = []
 
     def record(line):
-        with lock, open(runs_file, "a") as f:
-            f.write(json.dumps(line) + "\n")
-            f.flush()
-            os.fsync(f.fileno())
+        with lock:
+            append_line(runs_file, line)
         results.append(line)
 
     from tqdm import tqdm

@@ -44,6 +44,17 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
+def weights_sha256(path: str | Path) -> str | None:
+    """SHA-256 of a checkpoint folder's weights: the one its config.json records, else of its
+    weights file (checkpoints written before configs recorded it); None where neither reads."""
+    path = Path(path)
+    try:
+        recorded = json.loads((path / "config.json").read_text()).get("weights_sha256")
+        return recorded or _sha256(weights_file(path))
+    except (OSError, ValueError, AttributeError):
+        return None
+
+
 def _readable(file: Path) -> bool:
     """Whether `file` is a readable safetensors file."""
     from safetensors import SafetensorError, safe_open

@@ -43,3 +43,15 @@ def write_atomic(path: str | Path, data: str | bytes, keep_identical: bool = Fal
         return
     with atomic_path(path) as tmp:
         tmp.write_bytes(raw)
+
+
+def write_npz_atomic(path: str | Path, arrays: dict) -> None:
+    """`arrays` (name -> numpy array) as an uncompressed .npz at `path`, atomically; read it back
+    with `numpy.load(path, allow_pickle=False)`."""
+    import io
+
+    import numpy as np
+
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    write_atomic(path, buffer.getvalue())

@@ -9,13 +9,12 @@ re-renders at most the datasets it was on (one per rendering process).
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 from pathlib import Path
 
 import numpy as np
 
-from planner.files import write_atomic
+from planner.files import write_npz_atomic
 
 
 def cached_all(paths: list[Path], cache: Path, settings: dict, render, version: dict, progress=None,
@@ -65,7 +64,5 @@ def cached(path: Path, cache: Path, settings: dict, render, version: dict, progr
             return {k: f[k] for k in f.files}
     arrays = render(path, progress=progress, **settings)
     cache.mkdir(parents=True, exist_ok=True)
-    buffer = io.BytesIO()
-    np.savez(buffer, **arrays)
-    write_atomic(file, buffer.getvalue())
+    write_npz_atomic(file, arrays)
     return arrays

@@ -293,7 +293,7 @@ def test_a_skills_row_is_labelled_with_its_detector_once_another_has_replaced_it
         f", boxes of {tmp_path / 'gone'} (not found now)"
     import hashlib
 
-    from benchmarks.skills.run import weights_sha256
+    from planner.checkpoints import weights_sha256
     (tmp_path / "cod" / "config.json").write_text(json.dumps({"format": "cod/1"}))  # written before the record
     (tmp_path / "cod" / "model.safetensors").write_bytes(b"weights")
     assert weights_sha256(tmp_path / "cod") == hashlib.sha256(b"weights").hexdigest()

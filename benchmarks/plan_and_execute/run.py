@@ -128,7 +128,7 @@ def run(args) -> list[dict]:
 
 
 def _run(args) -> list[dict]:
-    from benchmarks.runner import drop_torn_line
+    from benchmarks.runner import append_line, drop_torn_line, read_runs
     from planner.files import write_atomic
 
     opts = {"perception": args.perception, "perception_model": _path(args.perception_model),
@@ -143,7 +143,7 @@ def _run(args) -> list[dict]:
     (args.out / "scenes").mkdir(parents=True, exist_ok=True)
     if drop_torn_line(runs_file):
         print(f"{runs_file}: dropped an unfinished last line; that scene runs again", file=sys.stderr)
-    done = set(finished(runs_file))
+    done = finished(read_runs(runs_file)[0])
     todo = []
     for i in range(args.scenes):
         text, cubes = scene_problem(args.seed, i, args.cubes)
@@ -158,10 +158,7 @@ def _run(args) -> list[dict]:
     try:
         for job in as_completed([pool.submit(run_scene, path, cubes, i, opts) for path, cubes, i in todo]):
             line = job.result()
-            with open(runs_file, "a") as f:
-                f.write(json.dumps(line) + "\n")
-                f.flush()
-                os.fsync(f.fileno())
+            append_line(runs_file, line)
             new.append(line)
             print(f"{line['scene']}: " + (f"error: {line['error']}" if "error" in line else
                   f"goal {'reached' if line['goal_true'] else 'NOT reached'}, {line['executed']} skill(s) for "
@@ -175,11 +172,9 @@ def _path(path: Path | None) -> str | None:
     return None if path is None else str(path)
 
 
-def finished(runs_file: Path) -> dict[str, dict]:
-    """Scene name -> its last line without an error in `runs_file`."""
-    from benchmarks.runner import read_runs
-
-    return {r["scene"]: r for r in read_runs(runs_file)[0] if "error" not in r}
+def finished(lines: list[dict]) -> dict[str, dict]:
+    """Scene name -> its last line without an error, of a runs.jsonl's `lines`."""
+    return {r["scene"]: r for r in lines if "error" not in r}
 
 
 def table(runs: list[dict]) -> list[str]:
@@ -207,9 +202,10 @@ def write_table(out: Path, machine: str) -> Path:
     from benchmarks.runner import read_runs
     from planner.files import write_atomic
 
-    runs = sorted(finished(out / "runs.jsonl").values(), key=lambda r: r["scene"])
-    errors = {r["scene"]: r["error"] for r in read_runs(out / "runs.jsonl")[0] if "error" in r}
-    errors = {scene: e for scene, e in errors.items() if scene not in {r["scene"] for r in runs}}
+    lines = read_runs(out / "runs.jsonl")[0]
+    done = finished(lines)
+    runs = sorted(done.values(), key=lambda r: r["scene"])
+    errors = {r["scene"]: r["error"] for r in lines if "error" in r and r["scene"] not in done}
     commands = (out / "commands.txt").read_text().splitlines() if (out / "commands.txt").exists() else []
     opts = json.loads((out / "settings.json").read_text())
     text = ["# plan-and-execute on random scenes", "",

@@ -117,6 +117,8 @@ def run(args) -> Path:
         name += f"-{place_box}-place-box"
     sees_place_box = config.get("cod") and variant.startswith("mosaic-cod")  # mosaic-ctod has no place box
     result.update(release_lift=lift if held else None, place_box=place_box if sees_place_box else None)
+    from planner.checkpoints import weights_sha256
+
     if config.get("cod"):  # which detector fed the boxes, so that a later one is seen in the table
         result["detector"] = {"path": config["cod"], "weights_sha256": weights_sha256(Path(config["cod"]))}
     result.update(policy=str(args.policy), variant=variant,
@@ -132,23 +134,11 @@ def run(args) -> Path:
     return path
 
 
-def weights_sha256(checkpoint: Path) -> str | None:
-    """SHA-256 of a checkpoint's weights: the one its config.json records, else of its
-    model.safetensors (checkpoints written before configs recorded it); None where neither is."""
-    import hashlib
-
-    from planner.checkpoints import weights_file
-
-    try:
-        recorded = json.loads((checkpoint / "config.json").read_text()).get("weights_sha256")
-        return recorded or hashlib.sha256(weights_file(checkpoint).read_bytes()).hexdigest()
-    except (OSError, ValueError):
-        return None
-
-
 def boxes_label(result: dict) -> str:
     """", boxes of PATH @ SHA" where the detector a row was fed has been replaced at its path since:
     written by the run (the `detector` it recorded), or by hand into older rows (`boxes`)."""
+    from planner.checkpoints import weights_sha256
+
     if result.get("boxes"):
         return f", {result['boxes']}"
     detector = result.get("detector")

@@ -9,7 +9,6 @@ box with a perfect place box)."""
 from __future__ import annotations
 
 import hashlib
-import io
 import sys
 from pathlib import Path
 
@@ -61,12 +60,10 @@ def detector_boxes(steps, detector, progress=None, place_box: str = "each-step",
     else:
         out, scores = _detect_all(steps, detector, progress)
         if file is not None:
-            from planner.files import write_atomic
+            from planner.files import write_npz_atomic
 
             cache.mkdir(parents=True, exist_ok=True)
-            buffer = io.BytesIO()
-            np.savez(buffer, boxes=out, scores=scores)
-            write_atomic(file, buffer.getvalue())
+            write_npz_atomic(file, {"boxes": out, "scores": scores})
     if place_box == "held":
         out = out.copy()
         out[:, 1] = held_place_boxes(out[:, 1], scores[:, 1], steps)
