@@ -104,6 +104,7 @@ def run(args) -> Path:
                               [args.release_lift] * len(chunks), [args.place_box] * len(chunks)))
     result = merge(parts)
     from skills.policy.learned import RELEASE_LIFT
+    from skills.policy.occp.config import parse_variant
 
     variant = config.get("model", {}).get("variant", "scripted expert")
     lift = RELEASE_LIFT if args.release_lift is None else args.release_lift
@@ -115,7 +116,7 @@ def run(args) -> Path:
     place_box = args.place_box or trained_rule
     if place_box != trained_rule:
         name += f"-{place_box}-place-box"
-    sees_place_box = config.get("cod") and variant.startswith("mosaic-cod")  # mosaic-ctod has no place box
+    sees_place_box = bool(config.get("cod")) and parse_variant(variant)[0] == "mosaic-cod"  # mosaic-ctod has none
     result.update(release_lift=lift if held else None, place_box=place_box if sees_place_box else None)
     from planner.checkpoints import weights_sha256
 
