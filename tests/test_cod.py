@@ -257,6 +257,42 @@ def test_perceive_prints_the_facts_and_the_problem(capsys):
     assert "(handempty)" in out and "(:goal (and" in out and "(on red green)" in out and "(on green blue)" in out
 
 
+def _goal_read_off(out: str) -> list[str]:
+    line = next(l for l in out.splitlines() if l.startswith("goal read off the goal image: "))
+    return line.split(": ", 1)[1].split(", ")
+
+
+def test_perceive_reads_the_goal_off_the_image_of_another_arrangement(capsys):
+    """--goal-seed: the goal is the on / on-table facts perceived in another random scene of the
+    same cubes, and the problem's goal is exactly those facts."""
+    assert main(["perceive", "--perception", "ground-truth", "--cubes", "red,green,blue", "--seed", "5"]) == 0
+    facts = {line for line in capsys.readouterr().out.splitlines() if line.startswith(("(on ", "(on-table "))}
+    assert main(["perceive", "--perception", "ground-truth", "--cubes", "red,green,blue", "--seed", "2",
+                 "--goal-seed", "5"]) == 0
+    out = capsys.readouterr().out
+    goal = _goal_read_off(out)
+    assert set(goal) == facts and len(facts) == 3
+    assert out.split("(:goal (and")[1].split() == [w for f in goal for w in f.split()] + [")))"]
+
+
+def test_perceive_reads_the_goal_off_the_last_image_of_an_episode(tmp_path, capsys):
+    """--goal-step -1: the goal read off an expert episode's last image holds its command."""
+    data = tmp_path / "blocks.hdf5"
+    assert main(["collect", "--env", "blocks", "--cubes", "red,green,blue", "--variations", "blocks/red/green",
+                 "--episodes", "1", "--no-render", "--out", str(data)]) == 0
+    capsys.readouterr()
+    assert main(["perceive", "--perception", "ground-truth", "--dataset", str(data), "--goal-step", "-1"]) == 0
+    out = capsys.readouterr().out
+    assert "(on red green)" in _goal_read_off(out) and "(on red green)" in out.split("(:goal (and")[1]
+    assert "(on red green)" not in out.split("goal read off")[0]  # the start: red not yet on green
+
+
+def test_perceive_goal_step_needs_a_dataset(capsys):
+    code = main(["perceive", "--perception", "ground-truth", "--goal-step", "-1"])
+    err = capsys.readouterr().err
+    assert code == USAGE and err.count("\n") == 1 and "--goal-step: needs --dataset" in err
+
+
 def test_scene_to_facts_recovers_the_state_from_boxes_and_depth():
     """Ground-truth boxes + the rendered depth + the camera model give exactly the true state, on
     random 3-6-cube scenes (towers up to 6 high)."""
