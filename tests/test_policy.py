@@ -334,6 +334,30 @@ def test_train_policy_bad_input_is_one_line_before_any_rendering(tmp_path, capsy
     assert not (tmp_path / "cache").exists() and not (tmp_path / "p").exists()
 
 
+@pytest.mark.parametrize("argv, code, message", [
+    (["--policy", "{tmp}/none", "--env", "blocks"], 35, "checkpoint folder not found"),
+    (["--policy", "{tmp}/blocks-policy", "--env", "pick-place"], 35, "a policy trained on 'blocks', not 'pick-place'"),
+    (["--policy", "{tmp}/blocks-policy", "--env", "blocks", "--variations", "99"], 2, "unknown variation"),
+    (["--policy", "scripted", "--env", "pick-place", "--variations", "17"], 2, "unknown variation"),
+    (["--policy", "scripted", "--env", "blocks", "--cubes", "red,pink,blue"], 2, "distinct cubes named by colour"),
+])
+def test_eval_skill_bad_input_is_one_line_before_any_simulation(tmp_path, capsys, monkeypatch, argv, code, message):
+    """A missing checkpoint, a policy of the other env, an unknown variation or cube set: one line
+    and the documented exit code, and no simulator is made."""
+    import skills.sim
+    from skills.policy.occp.checkpoint import save_policy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+    from tamp.cli import main
+
+    save_policy(PolicyNet(PolicyConfig(variant="mosaic-cod-gt-bb", **TINY_POLICY)), tmp_path / "blocks-policy",
+                {"env": "blocks"})
+    monkeypatch.setattr(skills.sim, "make_env", lambda *a, **k: pytest.fail("a simulator was made"))
+    assert main(["eval-skill", *[a.replace("{tmp}", str(tmp_path)) for a in argv]]) == code
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err
+
+
 def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     """One agent and one demonstrator episode of one variation: rendered at the policy's rate,
     trained one epoch, written as a loadable checkpoint."""
