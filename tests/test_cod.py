@@ -271,7 +271,8 @@ def test_perceive_reads_the_goal_off_the_image_of_another_arrangement(capsys):
                  "--goal-seed", "5"]) == 0
     out = capsys.readouterr().out
     goal = _goal_read_off(out)
-    assert set(goal) == facts and len(facts) == 3
+    start = {line for line in out.split("goal read off")[0].splitlines() if line.startswith(("(on ", "(on-table "))}
+    assert set(goal) == facts and len(facts) == 3 and start != facts  # seed 2's arrangement is another
     assert out.split("(:goal (and")[1].split() == [w for f in goal for w in f.split()] + [")))"]
 
 
@@ -285,6 +286,27 @@ def test_perceive_reads_the_goal_off_the_last_image_of_an_episode(tmp_path, caps
     out = capsys.readouterr().out
     assert "(on red green)" in _goal_read_off(out) and "(on red green)" in out.split("(:goal (and")[1]
     assert "(on red green)" not in out.split("goal read off")[0]  # the start: red not yet on green
+
+
+    # a goal image that is no hand-empty state (a step with the cube in the gripper) is bad input
+    from perception.ground_truth import ground_truth_facts
+    from skills import dataset
+    from skills.collect import make_env_from_args
+
+    episode = dataset.read_episode(data, 0)
+    env = make_env_from_args(episode["env_args"])
+    env.reset()
+    for step, state in enumerate(episode["states"]):
+        env.restore_state(state)
+        if "(holding red)" in ground_truth_facts(env):
+            break
+    env.close()
+    code = main(["perceive", "--perception", "ground-truth", "--dataset", str(data), "--goal-step", str(step)])
+    err = capsys.readouterr().err
+    assert code == BAD_INPUT and err.count("\n") == 1 and f"--goal-step {step}: the perceived scene:" in err
+    code = main(["perceive", "--perception", "ground-truth", "--dataset", str(data), "--goal-step", "100000"])
+    err = capsys.readouterr().err
+    assert code == USAGE and err.count("\n") == 1 and "--goal-step 100000: the episode has" in err
 
 
 def test_perceive_goal_step_needs_a_dataset(capsys):

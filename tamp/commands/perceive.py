@@ -1,4 +1,5 @@
-"""`tamp perceive`: a blocks scene's BlocksWorld facts (and a PDDL problem for a goal) from one image."""
+"""`tamp perceive`: a blocks scene's BlocksWorld facts from its camera image, and a PDDL problem
+for a goal given as text or read off a goal image by the same perception."""
 from __future__ import annotations
 
 import random
@@ -12,22 +13,24 @@ from tamp.exitcodes import SUCCESS
 def add_parser(sub) -> None:
     p = add_subcommand(sub, "perceive", "a scene's facts from its camera image",
                        "Render a blocks scene (random from --seed, or a dataset episode's step), perceive its "
-                       "BlocksWorld facts, print them and, with --goal, the PDDL problem; --image draws the boxes.")
+                       "BlocksWorld facts and print them; with a goal (--goal text, or a goal image: --goal-step, "
+                       "--goal-seed) print the PDDL problem too; --image draws the boxes.")
     p.add_argument("--env", choices=["blocks"], default="blocks", help="the task (facts exist for blocks)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random scene and its cubes")
     p.add_argument("--cubes", default=None, help="comma-separated 3-6 colours (default: random from --seed)")
     p.add_argument("--dataset", type=Path, default=None, help="take the scene from this dataset instead")
     p.add_argument("--episode", type=int, default=0, help="(--dataset) episode index")
-    p.add_argument("--step", type=int, default=0, help="(--dataset) step of the episode")
+    p.add_argument("--step", type=int, default=0, help="(--dataset) recorded step of the episode (negative: from "
+                                                       "its end)")
     add_plugin_arguments(p)
     goal = p.add_mutually_exclusive_group()
     goal.add_argument("--goal", default=None, help="e.g. 'red on green, green on table': print the PDDL problem")
     goal.add_argument("--goal-step", type=int, default=None, metavar="STEP",
-                      help="(--dataset) read the goal off the episode's image at this step (-1: its last) "
-                           "with the same perception, and print the PDDL problem")
+                      help="(--dataset) read the goal off the episode's image at this recorded step (-1: its last, "
+                           "the expert's last action before the cube settles) with the same perception")
     goal.add_argument("--goal-seed", type=int, default=None, metavar="SEED",
-                      help="read the goal off the image of a random arrangement of the same cubes from this "
-                           "seed, and print the PDDL problem")
+                      help="read the goal off the image of a random arrangement of the same cubes from this seed, "
+                           "with the same perception")
     p.add_argument("--image", type=Path, default=None, help="write the image with the boxes drawn (.png)")
     p.add_argument("--camera-size", type=positive(int), default=128, metavar="PX", help="square image size")
     add_verbose(p)
@@ -35,53 +38,80 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from domains.blocksworld.state import parse_goal, problem_pddl, towers_from_facts
+    from domains.blocksworld.state import parse_goal, problem_pddl
     from perception import make_perception
     from planner.errors import PlanningInputError
 
     if args.goal_step is not None and args.dataset is None:
         raise UsageError("--goal-step: needs --dataset (a step of its episode)")
     apply_verbose(args)
-    env = _scene(args, args.step)
+    env, states = _scene(args)
     try:
         perception = make_perception(args.perception, plugin_context(args, args.perception_model))
         facts = perception(env)
         print("\n".join(sorted(facts)))
         if args.image:
             _draw(env, perception, args.image)
-        if args.goal or args.goal_step is not None or args.goal_seed is not None:
-            where = "--goal" if args.goal else "the goal image"
+        if args.goal is None and args.goal_step is None and args.goal_seed is None:
+            return SUCCESS
+        towers = _towers(facts, "--step" if args.dataset else "--seed", env.cubes)
+        if args.goal is not None:
             try:
-                goal = parse_goal(args.goal, env.cubes) if args.goal else _goal_off_image(args, env, perception)
-                towers = towers_from_facts(facts)
+                goal = parse_goal(args.goal, {b for t in towers for b in t})
             except ValueError as e:
-                raise PlanningInputError(str(e), where)
-            print(problem_pddl("perceived", towers, goal))
+                raise PlanningInputError(str(e), "--goal")
+        else:
+            goal = _goal_off_image(args, env, states, perception, towers)
+        print(problem_pddl("perceived", towers, goal))
     finally:
         env.close()
     return SUCCESS
 
 
-def _goal_off_image(args, env, perception) -> list[str]:
-    """The `on` / `on-table` facts `perception` reads off the goal image: the dataset episode's
-    image at --goal-step, or a random scene of `env`'s cubes from --goal-seed. ValueError where the
-    perceived goal scene is no hand-empty tower state."""
-    from domains.blocksworld.state import position_facts, towers_from_facts
+def _towers(facts, where: str, cubes):
+    """The towers of perceived `facts`; PlanningInputError naming `where` unless they are a
+    hand-empty state of every one of `cubes`."""
+    from domains.blocksworld.state import towers_from_facts
+    from planner.errors import PlanningInputError
+
+    try:
+        towers = towers_from_facts(facts)
+    except ValueError as e:
+        raise PlanningInputError(f"the perceived scene: {e}", where)
+    missing = set(cubes) - {b for t in towers for b in t}
+    if missing:
+        raise PlanningInputError(f"the perceived scene places no {', '.join(sorted(missing))}", where)
+    return towers
+
+
+def _goal_off_image(args, env, states, perception, towers) -> list[str]:
+    """The `on` / `on-table` facts `perception` reads off the goal image: `env` restored to the
+    episode's state at --goal-step, or a random scene of its cubes (default robot) from --goal-seed."""
+    from domains.blocksworld.state import position_facts
 
     if args.goal_step is not None:
-        goal_env = _scene(args, args.goal_step)
+        env.restore_state(_at(states, args.goal_step, "--goal-step"))
+        goal_towers = _towers(perception(env), f"--goal-step {args.goal_step}", env.cubes)
     else:
         goal_env = _random_scene(list(env.cubes), args.goal_seed, args.camera_size)
-    try:
-        goal = position_facts(towers_from_facts(perception(goal_env)))
-    finally:
-        goal_env.close()
+        try:
+            goal_towers = _towers(perception(goal_env), f"--goal-seed {args.goal_seed}", env.cubes)
+        finally:
+            goal_env.close()
+    goal = position_facts(goal_towers)
     print(f"goal read off the goal image: {', '.join(goal)}")
     return goal
 
 
-def _scene(args, step: int):
-    """The scene to perceive: the dataset episode's state at `step`, or a random scene."""
+def _at(states, step: int, option: str):
+    if not -len(states) <= step < len(states):
+        raise UsageError(f"{option} {step}: the episode has {len(states)} recorded steps")
+    return states[step]
+
+
+def _scene(args):
+    """(env, the episode's states) for a dataset episode restored to --step, or (env, None) for
+    a random scene."""
     from domains.blocksworld.tabletop import COLOURS, MAX_CUBES, MIN_CUBES, check_cubes
 
     if args.dataset is not None:
@@ -91,18 +121,23 @@ def _scene(args, step: int):
         if episode["env_args"]["env"] != "blocks":
             from skills.errors import DatasetError
             raise DatasetError(f"{args.dataset}: a {episode['env_args']['env']} dataset, not blocks")
-        env = make_env_from_args(dict(episode["env_args"], camera_size=args.camera_size))
-        env.reset()
         states = episode["states"]
-        env.restore_state(states[max(-len(states), min(step, len(states) - 1))])
-        return env
+        state = _at(states, args.step, "--step")
+        env = make_env_from_args(dict(episode["env_args"], camera_size=args.camera_size))
+        try:
+            env.reset()
+            env.restore_state(state)
+        except BaseException:
+            env.close()
+            raise
+        return env, states
     rng = random.Random(args.seed)
     cubes = (args.cubes.split(",") if args.cubes else rng.sample(list(COLOURS), rng.randint(MIN_CUBES, MAX_CUBES)))
     try:
         check_cubes(cubes)
     except ValueError as e:
         raise UsageError(f"--cubes: {e}")
-    return _random_scene(cubes, args.seed, args.camera_size)
+    return _random_scene(cubes, args.seed, args.camera_size), None
 
 
 def _random_scene(cubes: list[str], seed: int, camera_size: int):
@@ -110,10 +145,14 @@ def _random_scene(cubes: list[str], seed: int, camera_size: int):
     from skills.sim import make_env
 
     env = make_env("blocks", cubes=cubes, seed=seed, camera_size=camera_size)
-    env.reset()
-    hold = [0.0] * 6 + [-1.0]
-    for _ in range(15):  # let the cubes settle
-        env.step(hold)
+    try:
+        env.reset()
+        hold = [0.0] * 6 + [-1.0]
+        for _ in range(15):  # let the cubes settle
+            env.step(hold)
+    except BaseException:
+        env.close()
+        raise
     return env
 
 
