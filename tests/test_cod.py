@@ -305,8 +305,9 @@ def test_perceive_reads_the_goal_off_the_last_image_of_an_episode(tmp_path, caps
     err = capsys.readouterr().err
     assert code == BAD_INPUT and err.count("\n") == 1 and f"--goal-step {step}: the perceived scene:" in err
     code = main(["perceive", "--perception", "ground-truth", "--dataset", str(data), "--goal-step", "100000"])
-    err = capsys.readouterr().err
+    out, err = capsys.readouterr()
     assert code == USAGE and err.count("\n") == 1 and "--goal-step 100000: the episode has" in err
+    assert out == ""  # refused before the start scene is perceived
 
 
 def test_perceive_goal_step_needs_a_dataset(capsys):

@@ -123,6 +123,8 @@ def _scene(args):
             raise DatasetError(f"{args.dataset}: a {episode['env_args']['env']} dataset, not blocks")
         states = episode["states"]
         state = _at(states, args.step, "--step")
+        if args.goal_step is not None:  # refused before any rendering
+            _at(states, args.goal_step, "--goal-step")
         env = make_env_from_args(dict(episode["env_args"], camera_size=args.camera_size))
         try:
             env.reset()
