@@ -57,7 +57,7 @@ def run(args) -> int:
         towers = _towers(facts, "--step" if args.dataset else "--seed", env.cubes)
         if args.goal is not None:
             try:
-                goal = parse_goal(args.goal, {b for t in towers for b in t})
+                goal = parse_goal(args.goal, env.cubes)  # _towers: the start places every one
             except ValueError as e:
                 raise PlanningInputError(str(e), "--goal")
         else:
@@ -90,7 +90,7 @@ def _goal_off_image(args, env, states, perception, towers) -> list[str]:
     from domains.blocksworld.state import position_facts
 
     if args.goal_step is not None:
-        env.restore_state(_at(states, args.goal_step, "--goal-step"))
+        env.restore_state(states[args.goal_step])  # in range: _scene checked it
         goal_towers = _towers(perception(env), f"--goal-step {args.goal_step}", env.cubes)
     else:
         goal_env = _random_scene(list(env.cubes), args.goal_seed, args.camera_size)
