@@ -63,3 +63,12 @@ def select_variations(env: str, spec: str, cubes=("red", "green", "blue", "yello
         else:
             raise ValueError(f"unknown variation {item!r}: use 1-{len(every)} or a key such as {every[0]}")
     return chosen
+
+
+def variations_tag(env: str, chosen: list[str] | None, cubes=("red", "green", "blue", "yellow")) -> str:
+    """A result file's mark of the variations a run chose: '' for all of them (or None), else
+    'v' and their 1-based indices, e.g. 'v1-6-11-16'."""
+    every = variations(env, cubes)
+    if chosen is None or list(chosen) == every:
+        return ""
+    return "v" + "-".join(str(every.index(v) + 1) for v in chosen)

@@ -137,6 +137,33 @@ def variations_and_cubes(env: str, spec: str, cubes_text: str) -> tuple[list[str
     return variations, cubes
 
 
+def chosen_variations(env: str, spec: str) -> list[str] | None:
+    """The pick-place variation keys of `spec` for a detector's evaluation (None for 'all');
+    UsageError for an unknown variation, or a choice on blocks, whose episodes draw their cube sets."""
+    if spec == "all":
+        return None
+    if env == "blocks":
+        raise UsageError("--variations: blocks episodes draw their cube sets (and so their commands); "
+                         "a choice of variations is for --env pick-place")
+    return variations_and_cubes(env, spec, "")[0]
+
+
+def holdout_variations(env: str, spec: str) -> list[str]:
+    """The variation keys of a trainer's --holdout-variations: comma-separated keys, or 1-based
+    indices into the env's variations (for blocks those of the 4-cube scene, as eval-skill's
+    --variations); UsageError for an index out of range. Whether a key occurs in the data is the
+    trainer's check, once the data is loaded."""
+    from skills.commands import variations
+
+    every = variations(env)
+    keys = []
+    for item in filter(None, (s.strip() for s in spec.split(","))):
+        if item.isdigit() and not 1 <= int(item) <= len(every):
+            raise UsageError(f"--holdout-variations: {item} is no variation index (1-{len(every)})")
+        keys.append(every[int(item) - 1] if item.isdigit() else item)
+    return keys
+
+
 def add_verbose(p: argparse.ArgumentParser) -> None:
     p.add_argument("--verbose", action="store_true", help="show the simulator's start-up warnings")
 

@@ -23,6 +23,17 @@ from skills.homing import MAX_HOME_STEPS, home_pose, return_home
 from skills.commands import Command
 
 Planner = Callable[[Task], SearchResult]
+
+
+def make_planner(heuristic: str = "lmcut", algorithm: str = "astar", weight: float = 1.0,
+                 time_limit: float | None = None, **options) -> Planner:
+    """The `search` of `algorithm` with a fresh `heuristic` (its `options`) on each task: a
+    re-plan's task has another initial state, and a heuristic may hold its task's data."""
+    from planner.heuristics import make_heuristic
+    from planner.search import search
+
+    return lambda task: search(task, make_heuristic(heuristic, task, **options), algorithm, weight=weight,
+                               time_limit=time_limit, heuristic_name=heuristic)
 ANY_FREE_SLOT = "slot"  # a put-down's place until the skill runs and picks a free slot
 
 

@@ -298,3 +298,19 @@ def test_a_skills_row_is_labelled_with_its_detector_once_another_has_replaced_it
     (tmp_path / "cod" / "model.safetensors").write_bytes(b"weights")
     assert weights_sha256(tmp_path / "cod") == hashlib.sha256(b"weights").hexdigest()
     assert weights_sha256(tmp_path / "none") is None
+
+
+def test_a_skills_row_on_some_variations_says_which_and_whether_they_were_held_out_in_training():
+    from benchmarks.skills.run import variations_label
+    from skills.commands import variations, variations_tag
+
+    every = variations("pick-place")
+    held = [every[i] for i in (0, 5, 10, 15)]
+    row = {"env": "pick-place", "variations": held, "training": {"holdout_variations": held}}
+    assert variations_label(row) == ", variations 1, 6, 11, 16 (trained without them)"
+    assert variations_label({**row, "variations": every[1:3]}) == ", variations 2, 3 (seen in training)"
+    assert variations_label({**row, "variations": every[:2]}) == ", variations 1, 2 (some held out in training)"
+    assert variations_label({**row, "training": None}) == ", variations 1, 6, 11, 16"
+    assert variations_label({**row, "variations": every}) == ""
+    assert variations_tag("pick-place", held) == "v1-6-11-16"
+    assert variations_tag("pick-place", every) == variations_tag("pick-place", None) == ""

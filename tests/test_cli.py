@@ -277,6 +277,12 @@ def test_readme_exit_code_table_is_the_one_in_exitcodes():
     (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", "nonsense"], "unknown heuristic 'nonsense'"),
     (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", ""], "names no heuristic"),
     (["collect", "--out", "{tmp}/d.hdf5", "--variations", "99", "--no-render"], "unknown variation '99'"),
+    (["train-policy", "--env", "pick-place", "--variant", "mosaic-cod-gt-bb-p", "--data", "{tmp}/d.hdf5", "--out",
+      "{tmp}/p", "--holdout-variations", "1,17"], "--holdout-variations: 17 is no variation index (1-16)"),
+    (["train-cod", "--env", "pick-place", "--data", "{tmp}/d.hdf5", "--out", "{tmp}/c", "--holdout-variations", "0"],
+     "--holdout-variations: 0 is no variation index (1-16)"),
+    (["eval-cod", "--model", "{tmp}/c", "--env", "blocks", "--variations", "1"], "is for --env pick-place"),
+    (["eval-cod", "--model", "{tmp}/c", "--env", "pick-place", "--variations", "17"], "unknown variation '17'"),
 ])
 def test_usage_errors_exit_2_with_one_line_before_any_work(capsys, tmp_path, argv, message):
     (tmp_path / "b").mkdir()
@@ -288,6 +294,17 @@ def test_usage_errors_exit_2_with_one_line_before_any_work(capsys, tmp_path, arg
     assert (code, out) == (exitcodes.USAGE, "")
     assert err.count("\n") == 1 and message in err
     assert not (tmp_path / "b" / "runs.jsonl").exists() and not (tmp_path / "d.hdf5").exists()
+
+
+def test_held_out_variations_are_keys_or_the_thesis_indices():
+    from tamp.arguments import chosen_variations, holdout_variations
+
+    keys = ["pick-place/red_box/bin0", "pick-place/green_box/bin1", "pick-place/blue_box/bin2",
+            "pick-place/yellow_box/bin3"]
+    assert holdout_variations("pick-place", "1,6,11,16") == keys  # the thesis' Pick-Place hold-out
+    assert holdout_variations("pick-place", f"{keys[0]}, 6") == keys[:2]
+    assert holdout_variations("blocks", "1") == ["blocks/red/green"] and holdout_variations("blocks", "") == []
+    assert chosen_variations("pick-place", "all") is None and chosen_variations("pick-place", "16") == keys[3:]
 
 
 def test_a_second_tamp_benchmark_on_one_results_folder_is_refused_before_any_run(capsys, tmp_path):

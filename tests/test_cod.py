@@ -425,6 +425,21 @@ def test_a_place_counts_when_it_overlaps_any_of_its_true_boxes():
     assert s["precision@0.5"] == 0.5 and s["recall@0.5"] == 0.5 and s["iou_avg"] == 0.5
 
 
+def test_a_choice_of_variations_draws_only_those_and_all_draws_as_before():
+    import random
+
+    from perception.cod.evaluate import draw_variation
+    from skills.commands import variations
+
+    every = variations("pick-place")
+    chosen = [every[0], every[15]]
+    assert {draw_variation(random.Random(s), "pick-place", (), chosen) for s in range(40)} == set(chosen)
+    a, b = random.Random(3), random.Random(3)  # 'all' keeps the seeds' episodes of the shipped results
+    assert [draw_variation(a, "pick-place", (), None) for _ in range(20)] == [b.choice(every) for _ in range(20)]
+    cubes = ("red", "cyan", "blue")
+    assert draw_variation(random.Random(1), "blocks", cubes, None) in variations("blocks", cubes)
+
+
 def test_eval_cod_prints_the_documented_keys_and_draws_the_first_episode(trained_tiny, tmp_path, capsys):
     import json
 

@@ -165,3 +165,29 @@ def test_an_env_renders_the_same_after_another_env_has_rendered_and_closed():
     after = agent.camera_image("front")
     assert np.array_equal(before["rgb"], after["rgb"]) and np.array_equal(before["depth"], after["depth"])
     agent.close()
+
+
+def test_a_scene_the_simulator_aborts_while_settling_is_drawn_again_as_the_seeds_next(monkeypatch):
+    import mujoco
+
+    plain, flaky = make_env("blocks", seed=5), make_env("blocks", seed=5)
+    try:
+        plain.reset()
+        plain.reset()  # the second arrangement seed 5 draws
+        steps = {"n": 0}
+        step = flaky.step
+
+        def aborts_once(action):
+            steps["n"] += 1
+            if steps["n"] == 3:
+                raise mujoco.FatalError("mj_narrowphase: collision function returned 9 contacts")
+            return step(action)
+
+        monkeypatch.setattr(flaky, "step", aborts_once)
+        assert flaky.reset_settled() == 1 and flaky.scene == plain.scene
+        monkeypatch.setattr(flaky, "step", lambda action: (_ for _ in ()).throw(mujoco.FatalError("always")))
+        with pytest.raises(mujoco.FatalError):
+            flaky.reset_settled(attempts=2)
+    finally:
+        plain.close()
+        flaky.close()

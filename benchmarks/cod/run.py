@@ -20,8 +20,6 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-import numpy as np
-
 REPO = Path(__file__).resolve().parents[2]
 THESIS = {  # Tables 2.1 (CTOD) and 2.3 (COD), single-task: precision, recall, IoU target, IoU place
     "blocks": {"name": "Stack-Block", "ctod": (0.995, 1.00, 0.848, None), "cod": (0.979, 1.00, 0.787, 0.827)},
@@ -32,7 +30,6 @@ THESIS = {  # Tables 2.1 (CTOD) and 2.3 (COD), single-task: precision, recall, I
 def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
     """Exact-state rate of the `cod` perception on random settled blocks scenes: a random 3-6 subset
     of the 6 colours each, one env and one demonstration per subset (made once, reused)."""
-    import mujoco
     import torch
 
     from domains.blocksworld.tabletop import COLOURS, MAX_CUBES, MIN_CUBES
@@ -55,14 +52,7 @@ def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
             envs.clear()
             envs[cubes] = make_env("blocks", cubes=list(cubes), seed=seed * 7919 + i)
         env = envs[cubes]
-        while True:
-            try:
-                env.reset()
-                for _ in range(15):
-                    env.step(np.r_[np.zeros(6), -1.0])
-                break
-            except mujoco.FatalError:  # MuJoCo 3.9's box-box contact overflow: draw the scene again
-                sim_errors += 1
+        sim_errors += env.reset_settled()
         perception.embedding(cubes)  # the demonstration is made once per cube set, not timed
         start = time.perf_counter()
         facts = perception(env)
@@ -84,13 +74,21 @@ def main() -> None:
     ap.add_argument("--episodes", type=int, default=60)
     ap.add_argument("--scenes", type=int, default=200, help="(blocks) scene-to-facts scenes; 0 to skip")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--variations", default="all",
+                    help="(pick-place) the commands drawn: 'all' or 1-based indices / keys, e.g. held-out ones")
     ap.add_argument("--out", type=Path, default=Path(__file__).parent / "results")
     args = ap.parse_args()
     import torch
 
     from perception.cod.checkpoint import load_detector
     from perception.cod.evaluate import evaluate
+    from skills.commands import variations_tag
+    from tamp.arguments import UsageError, chosen_variations
 
+    try:
+        variations = chosen_variations(args.env, args.variations)
+    except UsageError as e:
+        ap.error(str(e))
     model, config = load_detector(args.model, args.env)
     params = sum(p.numel() for p in model.parameters())
     scenes = None
@@ -98,15 +96,15 @@ def main() -> None:
         pending = pool.submit(scene_accuracy, args.model, args.scenes, args.seed) \
             if args.env == "blocks" and args.scenes else None
         torch.set_num_threads(1)
-        detection = evaluate(model, args.env, args.episodes, args.seed)
+        detection = evaluate(model, args.env, args.episodes, args.seed, variations=variations)
+        name = "-".join(filter(None, (args.model.name, variations_tag(args.env, variations))))
         args.out.mkdir(parents=True, exist_ok=True)
-        (args.out / f"{args.model.name}-detection.json").write_text(json.dumps(detection, indent=1) + "\n")
+        (args.out / f"{name}-detection.json").write_text(json.dumps(detection, indent=1) + "\n")
         scenes = pending.result() if pending else None
     training = config.get("training", {})
     result = {"model": str(args.model), "env": args.env, "variant": config["model"]["variant"],
               "parameters": params, "detection": detection, "scene_to_facts": scenes, "training": training}
     args.out.mkdir(parents=True, exist_ok=True)
-    name = f"{args.model.name}"
     (args.out / f"{name}.json").write_text(json.dumps(result, indent=1) + "\n")
     thesis = THESIS[args.env]
     ours = (detection["target"]["precision@0.5"], detection["target"]["recall@0.5"], detection["target"]["iou_avg"],
@@ -119,8 +117,11 @@ def main() -> None:
              f"Model: `{args.model}`, {config['model']['variant']}, {params / 1e6:.2f}M parameters, "
              f"{config['model']['image_size']} px agent image, {config['model']['demo_frames']} x "
              f"{config['model']['demo_size']} px demonstration frames.  ",
-             f"Evaluation: {detection['episodes']} fresh episodes (seed {args.seed}), {detection['frames']} frames; "
-             "top-scoring box per class counts (thesis protocol).", "",
+             f"Evaluation: {detection['episodes']} fresh episodes (seed {args.seed}"
+             + (f"; variations {args.variations}" if variations else "") + f"), {detection['frames']} frames; "
+             "top-scoring box per class counts (thesis protocol)."
+             + (f"  \nTrained without the variations {', '.join(training['holdout_variations'])}."
+                if training.get("holdout_variations") else ""), "",
              "| | Precision@0.5 | Recall@0.5 | IoU avg (target) | IoU avg (target-place) |",
              "|---|---|---|---|---|",
              f"| this model | {' | '.join(fmt(v) for v in ours)} |",

@@ -73,11 +73,9 @@ def _run_scene(problem: str, cubes: int, index: int, opts: dict) -> dict:
     from domains import BLOCKSWORLD_DOMAIN
     from perception import make_perception
     from planner import load_task
-    from planner.heuristics import make_heuristic
-    from planner.search import search
     from skills.policy import make_policy
     from tamp.arguments import plugin_context
-    from tamp.pipeline import plan_and_execute, skill_commands
+    from tamp.pipeline import make_planner, plan_and_execute, skill_commands
 
     torch.set_num_threads(1)
     seed = random.Random(f"sim-{opts['seed']}-{index}").randrange(2**31)
@@ -85,7 +83,7 @@ def _run_scene(problem: str, cubes: int, index: int, opts: dict) -> dict:
     perception = _WithTruth(make_perception(opts["perception"], plugin_context(context, opts["perception_model"])))
     policy = make_policy(opts["skills"], plugin_context(context, opts["skills_model"]))
     task = load_task(BLOCKSWORLD_DOMAIN, problem)
-    planner = lambda t: search(t, make_heuristic("lmcut", t), "astar", time_limit=60.0, heuristic_name="lmcut")
+    planner = make_planner("lmcut", "astar", time_limit=60.0)
     optimal = planner(task)
     if not optimal.solved:
         raise RuntimeError(f"no optimal plan from the true start ({optimal.status})")

@@ -103,12 +103,14 @@ def run(args) -> Path:
                               [args.repeats] * len(chunks), [args.seed] * len(chunks),
                               [args.release_lift] * len(chunks), [args.place_box] * len(chunks)))
     result = merge(parts)
+    from skills.commands import variations_tag
     from skills.policy.learned import RELEASE_LIFT
     from skills.policy.occp.config import parse_variant
 
     variant = config.get("model", {}).get("variant", "scripted expert")
     lift = RELEASE_LIFT if args.release_lift is None else args.release_lift
-    name = "scripted" if args.policy == "scripted" else Path(args.policy).name
+    name = "-".join(filter(None, ("scripted" if args.policy == "scripted" else Path(args.policy).name,
+                                  variations_tag(args.env, variations, cubes))))
     held = draws_release(variant)
     if held and lift != RELEASE_LIFT:
         name += f"-lift{lift:g}"
@@ -176,6 +178,23 @@ def gripper_label(result: dict) -> str:
     return ", lift 0 cm" if parse_variant(result["variant"])[0] == "mosaic-cod" else ", gripper at mass > 0.5"
 
 
+def variations_label(result: dict) -> str:
+    """", variations 1, 6 (trained without them)" where a row ran on some variations only, the
+    part in brackets where the policy was trained without some variations: without all, none or
+    some of those the row ran on."""
+    from skills.commands import variations
+
+    every = variations(result["env"], result.get("cubes") or ("red", "green", "blue", "yellow"))
+    if result["variations"] == every:
+        return ""
+    ran = set(result["variations"])
+    held_out = ran & set((result.get("training") or {}).get("holdout_variations") or ())
+    seen = "" if not (result.get("training") or {}).get("holdout_variations") else \
+        " (trained without them)" if held_out == ran else " (seen in training)" if not held_out else \
+        " (some held out in training)"
+    return ", variations " + ", ".join(str(every.index(v) + 1) for v in result["variations"]) + seen
+
+
 def cell(value, std=None) -> str:
     if value is None:
         return "-"
@@ -207,7 +226,8 @@ def table(results_dir: Path) -> list[str]:
                   "|---|---|---|" + "---|" * len(HEADS)]
         for r in mine:
             variant = r["variant"] + gripper_label(r) + boxes_label(r) \
-                + (f", {r['place_box']} place box" if r.get("place_box") in ("held", "truth") else "")
+                + (f", {r['place_box']} place box" if r.get("place_box") in ("held", "truth") else "") \
+                + variations_label(r)
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "
                          + " | ".join(cell(100 * r[k], 100 * r[k + '_std']) for k in COLUMNS) + " |")

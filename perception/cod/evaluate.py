@@ -88,16 +88,19 @@ def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, 
 
 
 def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int = 8, progress=None,
-             samples: list | None = None) -> dict:
+             samples: list | None = None, variations: list[str] | None = None) -> dict:
     """Fresh episodes (seeds from `seed`, scenes unseen in training), each scored against a fresh
-    demonstration of its command; per class metrics, ms per frame and per demo embedding. The
-    first episode's demonstration clip, frames and top boxes are appended to `samples` (a list)."""
+    demonstration of its command; per class metrics, ms per frame and per demo embedding. Each
+    episode's command is drawn from `variations` (pick-place keys; None: every variation of the
+    env, for blocks of each episode's random cube set). The first episode's demonstration clip,
+    frames and top boxes are appended to `samples` (a list). ValueError for `variations` of blocks."""
     from perception.cod.data import AGENT_ROBOT, add_episode
-    from skills.commands import variations
     from skills.demonstrations import demonstrate
     from skills.episodes import run_episode_retrying
     from skills.sim import make_env
 
+    if variations is not None and env_name == "blocks":
+        raise ValueError("a choice of variations is for pick-place: blocks episodes draw their cube sets")
     c = model.config
     rng = random.Random(seed)
     scores = {name: ClassScore() for name in SCORED if name in c.classes}
@@ -111,7 +114,7 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
                     env.close()
                 extra = {"cubes": list(cubes)} if cubes else {}
                 env, env_key = make_env(env_name, robot=AGENT_ROBOT, camera_size=c.image_size, **extra), cubes or env_name
-            variation = rng.choice(variations(env_name, cubes) if cubes else variations(env_name))
+            variation = draw_variation(rng, env_name, cubes, variations)
             episode_seed = 10_000_019 * (seed + 1) + i
             episode, _, _ = run_episode_retrying(env, variation, episode_seed, render=False)
             out: dict = {}
@@ -136,8 +139,16 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
             env.close()
     result = {name: s.summary() for name, s in scores.items()}
     result.update(ms_per_frame=1000 * detect_s / max(frames, 1), ms_per_demo_embedding=1000 * embed_s / max(episodes, 1),
-                  episodes=episodes, frames=frames, env=env_name, seed=seed)
+                  episodes=episodes, frames=frames, env=env_name, seed=seed, variations=variations)
     return result
+
+
+def draw_variation(rng: random.Random, env_name: str, cubes: tuple[str, ...], chosen: list[str] | None) -> str:
+    """An episode's command: one of `chosen` (pick-place keys) or, for None, of every variation
+    of the env (blocks: of the episode's cube set)."""
+    from skills.commands import variations
+
+    return rng.choice(chosen or (variations(env_name, cubes) if cubes else variations(env_name)))
 
 
 def sample_sheet(sample: dict, size: int = 192) -> np.ndarray:

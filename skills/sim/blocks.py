@@ -22,6 +22,7 @@ from skills.sim.tabletop import TabletopEnv
 SLOT_HALF = (0.035, 0.035, 0.0005)
 YAW_NOISE = np.radians(10.0)
 XY_NOISE = 0.008
+SETTLE_STEPS = 15  # control steps, gripper open, before a drawn scene is looked at
 
 
 class TabletopBlocks(TabletopEnv):
@@ -71,6 +72,26 @@ class TabletopBlocks(TabletopEnv):
             towers = random_state(self.cubes, rng)
             if len(towers) <= len(SLOT_NAMES):
                 return towers, rng.sample(SLOT_NAMES, len(towers))
+
+    def reset_settled(self, attempts: int = 5) -> int:
+        """Reset to a random scene and let the cubes settle for `SETTLE_STEPS` control steps, the
+        gripper open. Where MuJoCo aborts a step (3.9's box-box collider returns more contacts than
+        it allows for two nearly face-aligned cubes), reset again: the env's rng draws the next
+        arrangement, so a seed still gives one scene. Returns the aborts; the FatalError after
+        `attempts` of them."""
+        import mujoco
+
+        hold = np.r_[np.zeros(6), -1.0]
+        for aborts in range(attempts):
+            try:
+                self.reset()
+                for _ in range(SETTLE_STEPS):
+                    self.step(hold)
+                return aborts
+            except mujoco.FatalError:
+                if aborts == attempts - 1:
+                    raise
+        raise AssertionError("unreachable")
 
     def _place_objects(self) -> None:
         towers, slots = self._next_scene or self.random_scene()

@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, positive
+from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, chosen_variations, positive
 from tamp.exitcodes import SUCCESS
 
 
@@ -19,6 +19,9 @@ def add_parser(sub) -> None:
     p.add_argument("--env", choices=list(ENVS), required=True, help="the task")
     p.add_argument("--episodes", type=positive(int), default=20, help="rollouts")
     p.add_argument("--seed", type=int, default=1, help="seed of scenes, commands and demonstrations")
+    p.add_argument("--variations", default="all", metavar="SPEC",
+                   help="(pick-place) the commands drawn: 'all' or comma-separated 1-based indices or keys, "
+                        "e.g. the ones a --holdout-variations detector never saw")
     p.add_argument("--frames", type=positive(int), default=8, help="frames scored per episode")
     p.add_argument("--image", type=Path, default=None, metavar="OUT.png",
                    help="draw the first episode: its demonstration, then its frames with the top boxes")
@@ -35,11 +38,13 @@ def run(args) -> int:
 
     if args.image is not None and args.image.suffix.lower() != ".png":
         raise UsageError(f"--image {args.image}: must end in .png")
+    variations = chosen_variations(args.env, args.variations)
     model, _ = load_detector(args.model, args.env)
     apply_verbose(args)
     samples = [] if args.image else None
     with tqdm(total=args.episodes, desc="eval-cod", unit="episode", disable=args.json) as bar:
-        result = evaluate(model, args.env, args.episodes, args.seed, args.frames, progress=bar.update, samples=samples)
+        result = evaluate(model, args.env, args.episodes, args.seed, args.frames, progress=bar.update, samples=samples,
+                          variations=variations)
     if args.image:
         import imageio.v2 as imageio
 

@@ -3,6 +3,7 @@ for a goal given as text or read off a goal image by the same perception."""
 from __future__ import annotations
 
 import random
+import sys
 from pathlib import Path
 
 from tamp.arguments import (UsageError, add_plugin_arguments, add_subcommand, add_verbose, apply_verbose, plugin_context,
@@ -143,18 +144,19 @@ def _scene(args):
 
 
 def _random_scene(cubes: list[str], seed: int, camera_size: int):
-    """A blocks scene of `cubes` arranged at random from `seed`, settled."""
+    """A blocks scene of `cubes` arranged at random from `seed`, settled (redrawn where the
+    simulator aborts, with a note on stderr)."""
     from skills.sim import make_env
 
     env = make_env("blocks", cubes=cubes, seed=seed, camera_size=camera_size)
     try:
-        env.reset()
-        hold = [0.0] * 6 + [-1.0]
-        for _ in range(15):  # let the cubes settle
-            env.step(hold)
+        aborts = env.reset_settled()
     except BaseException:
         env.close()
         raise
+    if aborts:
+        print(f"note: seed {seed}: MuJoCo aborted settling {aborts} arrangement(s) (box-box contact overflow); "
+              "the next one the seed draws is used", file=sys.stderr)
     return env
 
 

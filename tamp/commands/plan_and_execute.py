@@ -53,12 +53,9 @@ def run(args) -> int:
 
 
 def _planner(args):
-    from planner.heuristics import make_heuristic
-    from planner.search import search
+    from tamp.pipeline import make_planner
 
-    options, weight = heuristic_options(args), search_weight(args)
-    return lambda task: search(task, make_heuristic(args.heuristic, task, **options), args.search,
-                               weight=weight, time_limit=args.time_limit, heuristic_name=args.heuristic)
+    return make_planner(args.heuristic, args.search, search_weight(args), args.time_limit, **heuristic_options(args))
 
 
 def _execute(args, task, planner) -> int:

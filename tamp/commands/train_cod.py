@@ -4,7 +4,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, non_negative, positive
+from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, holdout_variations,
+                            non_negative, positive)
 from tamp.exitcodes import SUCCESS
 
 
@@ -28,8 +29,10 @@ def add_parser(sub) -> None:
     p.add_argument("--agent-frames", type=positive(int), default=8, help="frames rendered per agent episode")
     p.add_argument("--epochs", type=positive(int), default=8, help="passes over the training frames")
     p.add_argument("--lr", type=positive(float), default=1e-3, help="AdamW peak learning rate")
-    p.add_argument("--holdout-variations", default="", metavar="KEYS",
-                   help="comma-separated variation keys validated on and never trained on (default: none)")
+    p.add_argument("--holdout-variations", default="", metavar="SPEC",
+                   help="variations validated on and never trained on: comma-separated keys or 1-based indices "
+                        "(pick-place: the thesis' 1-16; the thesis' generalisation test holds out 1,6,11,16) "
+                        "(default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
     p.add_argument("--cache", type=Path, default=Path("runs/cod-frames"), help="rendered frames, per dataset")
     p.add_argument("--render-workers", type=positive(int), default=1, metavar="N",
@@ -75,6 +78,7 @@ def run(args) -> int:
     from tqdm import tqdm
 
     apply_verbose(args)
+    holdout = holdout_variations(args.env, args.holdout_variations)
     episodes = data.check_datasets(args.data, args.env)
     model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size)
     start = None
@@ -97,7 +101,6 @@ def run(args) -> int:
         torch.manual_seed(args.seed)
         start.config = model_cfg
         start.reset_video()
-    holdout = [v for v in args.holdout_variations.split(",") if v]
     with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
         frames = data.load(args.data, args.env, args.cache, model_cfg.image_size, args.agent_frames,
                            model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update, workers=args.render_workers)

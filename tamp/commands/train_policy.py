@@ -3,7 +3,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import UsageError, add_subcommand, add_verbose, apply_verbose, output_folder, positive
+from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, holdout_variations,
+                            output_folder, positive)
 from tamp.exitcodes import SUCCESS
 
 
@@ -38,8 +39,10 @@ def add_parser(sub) -> None:
     p.add_argument("--lr", type=positive(float), default=t.lr, help="AdamW peak learning rate")
     p.add_argument("--batch-demos", type=positive(int), default=t.demos_per_batch,
                    help=f"demonstrations per batch, {t.steps_per_demo} samples each")
-    p.add_argument("--holdout-variations", default="", metavar="KEYS",
-                   help="comma-separated variation keys validated on and never trained on (default: none)")
+    p.add_argument("--holdout-variations", default="", metavar="SPEC",
+                   help="variations validated on and never trained on: comma-separated keys or 1-based indices "
+                        "(pick-place: the thesis' 1-16; the thesis' generalisation test holds out 1,6,11,16) "
+                        "(default: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the split, initialisation and batches")
     p.add_argument("--cache", type=Path, default=Path("runs/policy-frames"),
                    help="rendered frames, per dataset, and detector boxes, per detector and samples")
@@ -76,6 +79,7 @@ def run(args) -> int:
     from tamp import __version__
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat)
+    holdout = holdout_variations(args.env, args.holdout_variations)
     start = backbone = None
     if args.backbone_from is not None:  # checked before any rendering
         from dataclasses import replace
@@ -127,7 +131,6 @@ def run(args) -> int:
     with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
         steps = data.load(args.data, args.env, args.cache, model_cfg.image_size, model_cfg.action_repeat,
                           model_cfg.demo_frames, model_cfg.demo_size, progress=bar.update, workers=args.render_workers)
-    holdout = [v for v in args.holdout_variations.split(",") if v]
     unknown = sorted(set(holdout) - set(steps.variation))
     if unknown:
         raise UsageError(f"--holdout-variations: {unknown[0]} is not a variation of the data")

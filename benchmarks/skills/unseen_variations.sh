@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# The thesis' generalisation test (Table 3.12) on Pick-Place: the whole system trained without the
+# variations HOLDOUT (default the thesis' 1, 6, 11, 16) and evaluated on them. The detector is
+# trained as checkpoints/cod-pick-place was, the policy (mosaic-cod-p) from scratch on the DART
+# episodes with that detector's boxes, then its placing module refitted on the frozen backbone,
+# as the shipped occp-pick-place's last step. With --holdout-variations the validation samples
+# are those of the held-out variations, so the best epoch is chosen on them (the trainers print
+# every epoch's loss). Then: the detector scored on the held-out and on the seen variations
+# (benchmarks/cod/run.py), the policy rolled out on both (benchmarks/skills/run.py; 10 x 3 on the
+# held-out ones, 10 x 1 on the seen), and, as the control, the shipped detector and policy (trained
+# on every variation) on the same held-out scenes (the seeds follow the variation and the
+# rollout's number, not the run). Resumable: rerun after a kill (a finished step is skipped; the
+# trainers resume their own runs; the markers are files in OUT_PREFIX-results).
+#   bash benchmarks/skills/unseen_variations.sh OUT_PREFIX COD_DATA_DIR POLICY_DATASET...
+# e.g. bash benchmarks/skills/unseen_variations.sh runs/pp-unseen runs/cod-pick-place \
+#        runs/occp-pick-place-data/ur5e-noise-0.hdf5 runs/occp-pick-place-data/ur5e-noise-1.hdf5 \
+#        runs/occp-pick-place-data/panda.hdf5
+set -euo pipefail
+prefix=$1 cod_data=$2
+shift 2
+holdout=${HOLDOUT:-1,6,11,16}
+seen=$(python -c "import sys; h = set(sys.argv[1].split(',')); print(','.join(str(i) for i in range(1, 17) if str(i) not in h))" "$holdout")
+cod=$prefix-cod policy=$prefix-occp placed=$prefix-occp-place
+results=$prefix-results
+mkdir -p "$results"
+step() {  # NAME COMMAND...: run COMMAND unless its marker exists, then create it
+    local marker=$results/.done-$1
+    shift
+    [[ -e "$marker" ]] && return
+    "$@"
+    touch "$marker"
+}
+step cod-trained tamp train-cod --env pick-place --data "$cod_data/ur5e.hdf5" "$cod_data/panda.hdf5" \
+    --holdout-variations "$holdout" --out "$cod" --epochs 10 --agent-frames 8 --cache runs/cod-frames \
+    --video-pool mean --render-workers 2
+score_cod() {  # MODEL VARIATIONS
+    step "cod-scored-$(basename "$1")-${2//,/-}" python benchmarks/cod/run.py --model "$1" --env pick-place \
+        --episodes 60 --scenes 0 --seed 2 --variations "$2"
+}
+score_cod "$cod" "$holdout"
+score_cod "$cod" "$seen"
+score_cod checkpoints/cod-pick-place "$holdout"
+policy_args=(--variant mosaic-cod-p --env pick-place --data "$@" --cod "$cod" --holdout-variations "$holdout"
+             --render-workers 2)
+step policy-trained tamp train-policy "${policy_args[@]}" --epochs 16 --out "$policy"
+step policy-placing-refitted tamp train-policy "${policy_args[@]}" --init-from "$policy" --modules place \
+    --epochs 40 --lr 1e-3 --batch-demos 16 --out "$placed"
+rollouts() {  # POLICY VARIATIONS REPEATS
+    step "rollouts-$(basename "$1")-${2//,/-}" python benchmarks/skills/run.py --policy "$1" --env pick-place \
+        --variations "$2" --episodes 10 --repeats "$3" --workers 2
+}
+rollouts "$placed" "$holdout" 3
+rollouts "$placed" "$seen" 1
+rollouts checkpoints/occp-pick-place "$holdout" 3
