@@ -67,8 +67,8 @@ def select_variations(env: str, spec: str, cubes=("red", "green", "blue", "yello
 
 def variations_tag(env: str, chosen: list[str] | None, cubes=("red", "green", "blue", "yellow")) -> str:
     """A result file's mark of the variations a run chose: '' for all of them (or None), else
-    'v' and their 1-based indices, e.g. 'v1-6-11-16'."""
+    'variations-' and their 1-based indices, e.g. 'variations-1-6-11-16'."""
     every = variations(env, cubes)
     if chosen is None or list(chosen) == every:
         return ""
-    return "v" + "-".join(str(every.index(v) + 1) for v in chosen)
+    return "variations-" + "-".join(str(every.index(v) + 1) for v in chosen)

@@ -140,28 +140,32 @@ def variations_and_cubes(env: str, spec: str, cubes_text: str) -> tuple[list[str
 def chosen_variations(env: str, spec: str) -> list[str] | None:
     """The pick-place variation keys of `spec` for a detector's evaluation (None for 'all');
     UsageError for an unknown variation, or a choice on blocks, whose episodes draw their cube sets."""
+    from skills.commands import select_variations
+
     if spec == "all":
         return None
     if env == "blocks":
         raise UsageError("--variations: blocks episodes draw their cube sets (and so their commands); "
                          "a choice of variations is for --env pick-place")
-    return variations_and_cubes(env, spec, "")[0]
+    try:
+        return select_variations(env, spec)
+    except ValueError as e:
+        raise UsageError(f"--variations: {e}")
 
 
 def holdout_variations(env: str, spec: str) -> list[str]:
-    """The variation keys of a trainer's --holdout-variations: comma-separated keys, or 1-based
+    """The variation keys of a trainer's --holdout-variations: comma-separated keys or 1-based
     indices into the env's variations (for blocks those of the 4-cube scene, as eval-skill's
-    --variations); UsageError for an index out of range. Whether a key occurs in the data is the
-    trainer's check, once the data is loaded."""
-    from skills.commands import variations
+    --variations); UsageError for an unknown one. A blocks key may name any of the 6 colours: that
+    one is checked against the data once it is loaded (by the trainer)."""
+    from skills.commands import select_variations
 
-    every = variations(env)
-    keys = []
-    for item in filter(None, (s.strip() for s in spec.split(","))):
-        if item.isdigit() and not 1 <= int(item) <= len(every):
-            raise UsageError(f"--holdout-variations: {item} is no variation index (1-{len(every)})")
-        keys.append(every[int(item) - 1] if item.isdigit() else item)
-    return keys
+    items = [s.strip() for s in spec.split(",") if s.strip()]
+    try:
+        return [key for item in items
+                for key in (select_variations(env, item) if env == "pick-place" or item.isdigit() else [item])]
+    except ValueError as e:
+        raise UsageError(f"--holdout-variations: {e}")
 
 
 def add_verbose(p: argparse.ArgumentParser) -> None:

@@ -23,6 +23,7 @@ from skills.homing import MAX_HOME_STEPS, home_pose, return_home
 from skills.commands import Command
 
 Planner = Callable[[Task], SearchResult]
+ANY_FREE_SLOT = "slot"  # a put-down's place until the skill runs and picks a free slot
 
 
 def make_planner(heuristic: str = "lmcut", algorithm: str = "astar", weight: float = 1.0,
@@ -34,7 +35,6 @@ def make_planner(heuristic: str = "lmcut", algorithm: str = "astar", weight: flo
 
     return lambda task: search(task, make_heuristic(heuristic, task, **options), algorithm, weight=weight,
                                time_limit=time_limit, heuristic_name=heuristic)
-ANY_FREE_SLOT = "slot"  # a put-down's place until the skill runs and picks a free slot
 
 
 @dataclass

@@ -312,5 +312,5 @@ def test_a_skills_row_on_some_variations_says_which_and_whether_they_were_held_o
     assert variations_label({**row, "variations": every[:2]}) == ", variations 1, 2 (some held out in training)"
     assert variations_label({**row, "training": None}) == ", variations 1, 6, 11, 16"
     assert variations_label({**row, "variations": every}) == ""
-    assert variations_tag("pick-place", held) == "v1-6-11-16"
+    assert variations_tag("pick-place", held) == "variations-1-6-11-16"
     assert variations_tag("pick-place", every) == variations_tag("pick-place", None) == ""

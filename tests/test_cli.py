@@ -278,9 +278,11 @@ def test_readme_exit_code_table_is_the_one_in_exitcodes():
     (["benchmark", "--problems", BAD, "--out", "{tmp}/b", "--heuristics", ""], "names no heuristic"),
     (["collect", "--out", "{tmp}/d.hdf5", "--variations", "99", "--no-render"], "unknown variation '99'"),
     (["train-policy", "--env", "pick-place", "--variant", "mosaic-cod-gt-bb-p", "--data", "{tmp}/d.hdf5", "--out",
-      "{tmp}/p", "--holdout-variations", "1,17"], "--holdout-variations: 17 is no variation index (1-16)"),
-    (["train-cod", "--env", "pick-place", "--data", "{tmp}/d.hdf5", "--out", "{tmp}/c", "--holdout-variations", "0"],
-     "--holdout-variations: 0 is no variation index (1-16)"),
+      "{tmp}/p", "--holdout-variations", "1,17"], "--holdout-variations: unknown variation '17': use 1-16"),
+    (["train-cod", "--env", "pick-place", "--data", "{tmp}/d.hdf5", "--out", "{tmp}/c", "--holdout-variations",
+      "pick-place/red_box/bin9"], "--holdout-variations: unknown variation 'pick-place/red_box/bin9'"),
+    (["train-cod", "--env", "blocks", "--data", "{tmp}/d.hdf5", "--out", "{tmp}/c", "--holdout-variations", "0"],
+     "--holdout-variations: unknown variation '0': use 1-16 or a key such as blocks/red/green"),
     (["eval-cod", "--model", "{tmp}/c", "--env", "blocks", "--variations", "1"], "is for --env pick-place"),
     (["eval-cod", "--model", "{tmp}/c", "--env", "pick-place", "--variations", "17"], "unknown variation '17'"),
 ])
@@ -303,7 +305,8 @@ def test_held_out_variations_are_keys_or_the_thesis_indices():
             "pick-place/yellow_box/bin3"]
     assert holdout_variations("pick-place", "1,6,11,16") == keys  # the thesis' Pick-Place hold-out
     assert holdout_variations("pick-place", f"{keys[0]}, 6") == keys[:2]
-    assert holdout_variations("blocks", "1") == ["blocks/red/green"] and holdout_variations("blocks", "") == []
+    assert holdout_variations("blocks", "1, blocks/cyan/red") == ["blocks/red/green", "blocks/cyan/red"]
+    assert holdout_variations("blocks", "") == []
     assert chosen_variations("pick-place", "all") is None and chosen_variations("pick-place", "16") == keys[3:]
 
 

@@ -1,7 +1,9 @@
 """COD benchmark: the thesis' Tables 2.1 / 2.3 layout for shipped detectors, scene-to-facts accuracy,
-and speed on this CPU; writes RESULTS/table.md and RESULTS/results.json.
+and speed on this CPU; writes RESULTS/NAME.md, NAME.json and NAME-detection.json, NAME the model
+folder's name (and, with --variations, the variations chosen).
 
     python benchmarks/cod/run.py --model checkpoints/cod-blocks --env blocks --episodes 60 --scenes 200
+    python benchmarks/cod/run.py --model checkpoints/cod-pick-place --env pick-place --scenes 0 --variations 1,6,11,16
 
 Detection metrics come from `tamp eval-cod`'s code on fresh rollouts (seeds unseen in training,
 each conditioned on a fresh Panda demonstration). Scene-to-facts: random 3-6-cube scenes of all 6
@@ -125,7 +127,8 @@ def main() -> None:
              "| | Precision@0.5 | Recall@0.5 | IoU avg (target) | IoU avg (target-place) |",
              "|---|---|---|---|---|",
              f"| this model | {' | '.join(fmt(v) for v in ours)} |",
-             f"| thesis, {thesis['name']} ({'Table 2.1' if config['model']['variant'] == 'ctod' else 'Table 2.3'}) | "
+             f"| thesis, {thesis['name']} ({'Table 2.1' if config['model']['variant'] == 'ctod' else 'Table 2.3'}, "
+             "every variation seen in training) | "
              f"{' | '.join(fmt(v) for v in thesis[config['model']['variant']])} |", "",
              "False positives by phase (target / target-place): "
              + ", ".join(f"{k}: reaching {detection[k]['false_positives_reaching']}, placing "

@@ -268,7 +268,12 @@ def main() -> None:
     if not args.table_only:
         if not (args.policy and args.env):
             ap.error("--policy and --env are needed unless --table-only")
-        print(f"wrote {run(args)}")
+        from tamp.arguments import UsageError
+
+        try:
+            print(f"wrote {run(args)}")
+        except UsageError as e:
+            ap.error(str(e))
     text = "\n".join(table(args.out)) + "\n"
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "table.md").write_text(text)

@@ -16,13 +16,33 @@
 #        runs/occp-pick-place-data/ur5e-noise-0.hdf5 runs/occp-pick-place-data/ur5e-noise-1.hdf5 \
 #        runs/occp-pick-place-data/panda.hdf5
 set -euo pipefail
+if (( $# < 3 )); then
+    echo "usage: bash $0 OUT_PREFIX COD_DATA_DIR POLICY_DATASET... (HOLDOUT=1,6,11,16 by default)" >&2
+    exit 2
+fi
 prefix=$1 cod_data=$2
 shift 2
 holdout=${HOLDOUT:-1,6,11,16}
-seen=$(python -c "import sys; h = set(sys.argv[1].split(',')); print(','.join(str(i) for i in range(1, 17) if str(i) not in h))" "$holdout")
+# the indices of the held-out and of the seen variations (exit 2 for an unknown one)
+ids=$(python -c "
+import sys
+from skills.commands import select_variations, variations
+every = variations('pick-place')
+try:
+    held = select_variations('pick-place', sys.argv[1])
+except ValueError as e:
+    sys.exit(f'error: HOLDOUT: {e}')
+print(','.join(str(every.index(v) + 1) for v in held), ','.join(str(i + 1) for i, v in enumerate(every) if v not in held))
+" "$holdout") || exit 2
+read -r holdout seen <<< "$ids"
 cod=$prefix-cod policy=$prefix-occp placed=$prefix-occp-place
-results=$prefix-results
+results=$prefix-results  # the markers of the finished steps, and the held-out variations they were made for
 mkdir -p "$results"
+if [[ -e "$results/holdout" && "$(cat "$results/holdout")" != "$holdout" ]]; then
+    echo "error: $prefix was made holding out $(cat "$results/holdout"), not $holdout: use another OUT_PREFIX" >&2
+    exit 2
+fi
+echo "$holdout" > "$results/holdout"
 step() {  # NAME COMMAND...: run COMMAND unless its marker exists, then create it
     local marker=$results/.done-$1
     shift

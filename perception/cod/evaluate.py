@@ -139,7 +139,9 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
             env.close()
     result = {name: s.summary() for name, s in scores.items()}
     result.update(ms_per_frame=1000 * detect_s / max(frames, 1), ms_per_demo_embedding=1000 * embed_s / max(episodes, 1),
-                  episodes=episodes, frames=frames, env=env_name, seed=seed, variations=variations)
+                  episodes=episodes, frames=frames, env=env_name, seed=seed)
+    if variations is not None:
+        result["variations"] = variations
     return result
 
 
@@ -148,7 +150,9 @@ def draw_variation(rng: random.Random, env_name: str, cubes: tuple[str, ...], ch
     of the env (blocks: of the episode's cube set)."""
     from skills.commands import variations
 
-    return rng.choice(chosen or (variations(env_name, cubes) if cubes else variations(env_name)))
+    if chosen is not None:
+        return rng.choice(chosen)
+    return rng.choice(variations(env_name, cubes) if cubes else variations(env_name))
 
 
 def sample_sheet(sample: dict, size: int = 192) -> np.ndarray:

@@ -77,8 +77,8 @@ class TabletopBlocks(TabletopEnv):
         """Reset to a random scene and let the cubes settle for `SETTLE_STEPS` control steps, the
         gripper open. Where MuJoCo aborts a step (3.9's box-box collider returns more contacts than
         it allows for two nearly face-aligned cubes), reset again: the env's rng draws the next
-        arrangement, so a seed still gives one scene. Returns the aborts; the FatalError after
-        `attempts` of them."""
+        arrangement, so a seed still gives one scene. (A scene given by `set_scene` is the first
+        attempt's only.) Returns the aborts; the FatalError after `attempts` (>= 1) of them."""
         import mujoco
 
         hold = np.r_[np.zeros(6), -1.0]
