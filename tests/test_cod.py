@@ -332,9 +332,7 @@ def test_scene_to_facts_recovers_the_state_from_boxes_and_depth():
         cubes = rng.sample(list(COLOURS), 3 + trial)
         env = make_env("blocks", cubes=cubes, seed=trial)
         for _ in range(3):
-            env.reset()
-            for _ in range(15):
-                env.step(np.r_[np.zeros(6), -1.0])
+            env.reset_settled()
             frame = env.camera_image("front")
             intrinsics, pose = env.camera_model("front")
             boxes = env.ground_truth_boxes("front")[:len(cubes)]

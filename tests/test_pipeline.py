@@ -10,8 +10,6 @@ from domains.blocksworld.state import problem_pddl
 from perception import PERCEPTION, make_perception
 from planner import load_task
 from planner.errors import PlanningInputError
-from planner.heuristics import make_heuristic
-from planner.search import search
 from skills.commands import Command
 from skills.policy import POLICIES, make_policy
 from tamp import pipeline
@@ -25,8 +23,7 @@ def default_task():
     return load_task(BLOCKSWORLD_DOMAIN, DEFAULT_SCENE_PROBLEM)
 
 
-def astar_lmcut(task):
-    return search(task, make_heuristic("lmcut", task), "astar", time_limit=60)
+astar_lmcut = pipeline.make_planner("lmcut", "astar", time_limit=60)
 
 
 def run_default(task=None, perception="ground-truth", policy="scripted"):
