@@ -1,5 +1,6 @@
 """Training batches of demonstration-conditioned models (the detector, the policies): samples of
-agent episodes, each group of them with one demonstration of their command variation.
+agent episodes, each group of them with one demonstration of their command variation; the
+validation split, and which epoch's model a trainer keeps.
 
 Both functions take any sample set with `episode`, `variation` (per sample) and
 `demo_variation` (per demonstration) arrays, and a training configuration with `seed`,
@@ -34,3 +35,10 @@ def make_groups(samples, indices: np.ndarray, per_demo: int, rng) -> list[tuple[
         mine = rng.permutation(indices[samples.variation[indices] == v])
         groups += [(int(rng.choice(demos)), mine[i:i + per_demo]) for i in range(0, len(mine), per_demo)]
     return [groups[i] for i in rng.permutation(len(groups))]
+
+
+def writes_model(val_loss: float, best_so_far: float, cfg) -> bool:
+    """Whether a trainer writes this epoch's model to OUT: where its validation loss is the lowest
+    so far, or, with held-out variations, every epoch (so the last one stays): those variations are
+    the generalisation test, and an epoch chosen by its loss on them would be tuned to the test."""
+    return val_loss < best_so_far or bool(cfg.holdout_variations)

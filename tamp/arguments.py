@@ -168,6 +168,18 @@ def holdout_variations(env: str, spec: str) -> list[str]:
         raise UsageError(f"--holdout-variations: {e}")
 
 
+def epoch_summary(summary: dict, held_out: bool) -> str:
+    """A trainer's closing line on its validation losses (`summary`: best_val_loss, epochs,
+    history): with held-out variations the model written is the last epoch's, so its loss on them
+    comes first and the lowest is only reported."""
+    if not held_out or not summary["history"]:
+        return f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs"
+    losses = [h["val_loss"] for h in summary["history"]]
+    lowest = min(range(len(losses)), key=losses.__getitem__)
+    return (f"validation loss on the held-out variations {losses[-1]:.4f} after {summary['epochs']} epochs (the model "
+            f"written; lowest {losses[lowest]:.4f} at epoch {summary['history'][lowest]['epoch']})")
+
+
 def add_verbose(p: argparse.ArgumentParser) -> None:
     p.add_argument("--verbose", action="store_true", help="show the simulator's start-up warnings")
 

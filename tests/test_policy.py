@@ -859,3 +859,18 @@ def test_detector_boxes_are_cached_per_detector_and_samples_and_give_what_detect
     np.testing.assert_array_equal(redone, detector_boxes(steps, detector))
     assert len(list(tmp_path.glob("boxes-*.npz"))) == 4 and detector_boxes(steps, detector, cache=tmp_path) is not None
     assert detector.calls == 24  # the rewritten file served the last call
+
+
+def test_with_held_out_variations_the_last_epoch_is_written_and_the_lowest_only_reported():
+    from skills.demo_groups import writes_model
+    from skills.policy.occp.config import PolicyTrainConfig
+    from tamp.arguments import epoch_summary
+
+    plain, held = PolicyTrainConfig(), PolicyTrainConfig(holdout_variations=["pick-place/red_box/bin0"])
+    assert writes_model(0.5, 1.0, plain) and not writes_model(1.5, 1.0, plain)
+    assert writes_model(1.5, 1.0, held)  # no epoch is chosen on the test variations
+    summary = {"best_val_loss": 1.0, "epochs": 3,
+               "history": [{"epoch": 1, "val_loss": 2.0}, {"epoch": 2, "val_loss": 1.0}, {"epoch": 3, "val_loss": 4.0}]}
+    assert epoch_summary(summary, False) == "best validation loss 1.0000 after 3 epochs"
+    assert epoch_summary(summary, True) == ("validation loss on the held-out variations 4.0000 after 3 epochs "
+                                            "(the model written; lowest 1.0000 at epoch 2)")

@@ -6,7 +6,8 @@ reused for its frames. The validation split holds out whole agent episodes (scen
 configurations), or, with `holdout_variations`, whole command variations (the thesis'
 generalisation test). Deterministic for a seed: each epoch's grouping is drawn from (seed,
 epoch), so a resumed run continues exactly where it stopped. After every epoch the training
-state goes to OUT/.train-state/ and the best model (lowest validation loss) to OUT/.
+state goes to OUT/.train-state/ and the best model (lowest validation loss) to OUT/; with
+`holdout_variations` the last epoch's (`skills.demo_groups.writes_model`).
 """
 from __future__ import annotations
 
@@ -23,7 +24,7 @@ from perception.cod.config import CODConfig
 from perception.cod.data import FrameSet
 from perception.cod.model import ConditionedDetector
 from planner.train_state import load_training_state, save_training_state, warmup_cosine
-from skills.demo_groups import make_groups, split_episodes
+from skills.demo_groups import make_groups, split_episodes, writes_model
 
 
 @dataclass
@@ -204,11 +205,11 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
         info["train_seconds"] += seconds
         info["history"].append({"epoch": epoch + 1, "train_loss": total / max(seen, 1), "val_loss": val,
                                 "frames_per_second": seen / seconds, "lr": opt.param_groups[0]["lr"]})
-        if val < info["best_val"]:
-            info["best_val"] = val
-            summary = {"epochs_trained": epoch + 1, "best_val_loss": val, "train_frames": len(train_idx),
-                       "val_frames": len(val_idx), "frames_per_second": seen / seconds}
+        if writes_model(val, info["best_val"], cfg):
+            summary = {"epochs_trained": epoch + 1, "val_loss": val, "best_val_loss": min(val, info["best_val"]),
+                       "train_frames": len(train_idx), "val_frames": len(val_idx), "frames_per_second": seen / seconds}
             save_detector(model, out, {**metadata, "training": {**asdict(cfg), **summary}})
+        info["best_val"] = min(val, info["best_val"])
         info["epoch"] = epoch + 1
         save_training_state(state_dir, model, opt, sched, info)
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],

@@ -4,8 +4,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, holdout_variations,
-                            non_negative, positive)
+from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, epoch_summary,
+                            holdout_variations, non_negative, positive)
 from tamp.exitcodes import SUCCESS
 
 
@@ -17,7 +17,8 @@ def add_parser(sub) -> None:
     p = add_subcommand(sub, "train-cod", "train the conditioned object detector",
                        "Pair agent (UR5e) and demonstrator (Panda) episodes of the same command variation, render "
                        "the frames the detector uses from the stored states (cached in --cache), train, and write "
-                       "OUT/config.json + OUT/model.safetensors (best validation loss). Resumes a run in OUT.")
+                       "OUT/config.json + OUT/model.safetensors (best validation loss; with --holdout-variations the "
+                       "last epoch's: no epoch is chosen on the test variations). Resumes a run in OUT.")
     p.add_argument("--env", choices=list(ENVS), required=True, help="the task the datasets hold")
     p.add_argument("--data", type=Path, nargs="+", required=True, metavar="DATASET",
                    help="agent and demonstrator datasets (tamp collect, --no-render is enough)")
@@ -123,6 +124,6 @@ def run(args) -> int:
     if summary["command_losses"]:
         print(f"command passes: loss {summary['command_losses'][0]:.3f} -> {summary['command_losses'][-1]:.3f} "
               f"({summary['command_seconds'] / 60:.1f} min)")
-    print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
-          f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
+    print(f"{epoch_summary(summary, bool(holdout))} ({summary['train_seconds'] / 60:.1f} min training); "
+          f"model in {args.out}")
     return SUCCESS

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, holdout_variations,
-                            output_folder, positive)
+from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, epoch_summary,
+                            holdout_variations, output_folder, positive)
 from tamp.exitcodes import SUCCESS
 
 
@@ -166,7 +166,7 @@ def run(args) -> int:
                     "backbone_from_variant": backbone.config.variant} if backbone is not None else {})}
     summary = train(steps, boxes, model_cfg, cfg, args.out, metadata, resume=not args.no_resume, start=start,
                     backbone=backbone)
-    print(f"best validation loss {summary['best_val_loss']:.4f} after {summary['epochs']} epochs "
-          f"({summary['train_seconds'] / 60:.1f} min training); model in {args.out}")
+    print(f"{epoch_summary(summary, bool(holdout))} ({summary['train_seconds'] / 60:.1f} min training); "
+          f"model in {args.out}")
     return SUCCESS
 

@@ -5,7 +5,7 @@ whole variations: the thesis' Table 3.12). What is trained and how batches are m
 (`skills.policy.occp.feeds`): the whole network on rendered frames, or, with `modules`, only
 those control modules on the frozen backbone's control embeddings. Deterministic for a seed and
 resumable after a kill: the state goes to OUT/.train-state/ after every epoch and the best model
-to OUT/.
+to OUT/ (with `holdout_variations` the last epoch's: `skills.demo_groups.writes_model`).
 """
 from __future__ import annotations
 
@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from planner.train_state import load_training_state, save_training_state, warmup_cosine
-from skills.demo_groups import split_episodes
+from skills.demo_groups import split_episodes, writes_model
 from skills.policy.occp.checkpoint import save_policy
 from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
 from skills.policy.occp.data import PolicySteps
@@ -84,11 +84,12 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
         info["train_seconds"] += seconds
         info["history"].append({"epoch": epoch + 1, "train_loss": total / max(seen, 1), "val_loss": val,
                                 "samples_per_second": seen / seconds, "lr": opt.param_groups[0]["lr"]})
-        if val < info["best_val"]:
-            info["best_val"] = val
-            summary = {"epochs_trained": epoch + 1, "best_val_loss": val, "train_samples": len(train_idx),
-                       "val_samples": len(val_idx), "samples_per_second": seen / seconds}
+        if writes_model(val, info["best_val"], cfg):
+            summary = {"epochs_trained": epoch + 1, "val_loss": val, "best_val_loss": min(val, info["best_val"]),
+                       "train_samples": len(train_idx), "val_samples": len(val_idx),
+                       "samples_per_second": seen / seconds}
             save_policy(model, out, {**metadata, "training": {**asdict(cfg), **summary}})
+        info["best_val"] = min(val, info["best_val"])
         info["epoch"] = epoch + 1
         save_training_state(out / ".train-state", model, opt, sched, info)
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],
