@@ -138,7 +138,8 @@ def main() -> None:
              f"| demonstration embedding, ms (once per command) | {detection['ms_per_demo_embedding']:.1f} |"]
     if training:
         lines += [f"| training frames per second | {training.get('frames_per_second', 0):.1f} |",
-                  f"| epochs (best) / training frames | {training.get('epochs_trained')} / {training.get('train_frames')} |"]
+                  f"| epochs (of the model written) / training frames | {training.get('epochs_trained')} / "
+                  f"{training.get('train_frames')} |"]
     if scenes:
         lines += ["", f"Scene to facts (`--perception cod`): exact state on {scenes['exact']} / {scenes['scenes']} "
                   f"random 3-6-cube scenes ({100 * scenes['rate']:.1f}%), {scenes['ms_per_scene']:.0f} ms per scene."]
