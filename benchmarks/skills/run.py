@@ -187,12 +187,14 @@ def variations_label(result: dict) -> str:
     every = variations(result["env"], result.get("cubes") or ("red", "green", "blue", "yellow"))
     if result["variations"] == every:
         return ""
-    ran = set(result["variations"])
-    held_out = ran & set((result.get("training") or {}).get("holdout_variations") or ())
-    seen = "" if not (result.get("training") or {}).get("holdout_variations") else \
-        " (trained without them)" if held_out == ran else " (seen in training)" if not held_out else \
-        " (some held out in training)"
-    return ", variations " + ", ".join(str(every.index(v) + 1) for v in result["variations"]) + seen
+    label = ", variations " + ", ".join(str(every.index(v) + 1) for v in result["variations"])
+    trained_without = set((result.get("training") or {}).get("holdout_variations") or ())
+    if not trained_without:
+        return label
+    held_out = set(result["variations"]) & trained_without
+    if held_out == set(result["variations"]):
+        return label + " (trained without them)"
+    return label + (" (some held out in training)" if held_out else " (seen in training)")
 
 
 def cell(value, std=None) -> str:

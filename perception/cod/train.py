@@ -205,11 +205,11 @@ def train(frames: FrameSet, model_cfg: CODConfig, cfg: CODTrainConfig, out_dir: 
         info["train_seconds"] += seconds
         info["history"].append({"epoch": epoch + 1, "train_loss": total / max(seen, 1), "val_loss": val,
                                 "frames_per_second": seen / seconds, "lr": opt.param_groups[0]["lr"]})
-        if writes_model(val, info["best_val"], cfg):
-            summary = {"epochs_trained": epoch + 1, "val_loss": val, "best_val_loss": min(val, info["best_val"]),
+        written, info["best_val"] = writes_model(val, info["best_val"], cfg), min(val, info["best_val"])
+        if written:
+            summary = {"epochs_trained": epoch + 1, "val_loss": val, "best_val_loss": info["best_val"],
                        "train_frames": len(train_idx), "val_frames": len(val_idx), "frames_per_second": seen / seconds}
             save_detector(model, out, {**metadata, "training": {**asdict(cfg), **summary}})
-        info["best_val"] = min(val, info["best_val"])
         info["epoch"] = epoch + 1
         save_training_state(state_dir, model, opt, sched, info)
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],

@@ -84,12 +84,12 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
         info["train_seconds"] += seconds
         info["history"].append({"epoch": epoch + 1, "train_loss": total / max(seen, 1), "val_loss": val,
                                 "samples_per_second": seen / seconds, "lr": opt.param_groups[0]["lr"]})
-        if writes_model(val, info["best_val"], cfg):
-            summary = {"epochs_trained": epoch + 1, "val_loss": val, "best_val_loss": min(val, info["best_val"]),
+        written, info["best_val"] = writes_model(val, info["best_val"], cfg), min(val, info["best_val"])
+        if written:
+            summary = {"epochs_trained": epoch + 1, "val_loss": val, "best_val_loss": info["best_val"],
                        "train_samples": len(train_idx), "val_samples": len(val_idx),
                        "samples_per_second": seen / seconds}
             save_policy(model, out, {**metadata, "training": {**asdict(cfg), **summary}})
-        info["best_val"] = min(val, info["best_val"])
         info["epoch"] = epoch + 1
         save_training_state(out / ".train-state", model, opt, sched, info)
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],
