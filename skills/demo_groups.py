@@ -23,18 +23,33 @@ def split_episodes(samples, cfg) -> tuple[np.ndarray, np.ndarray]:
     return np.flatnonzero(~val), np.flatnonzero(val)
 
 
-def make_groups(samples, indices: np.ndarray, per_demo: int, rng) -> list[tuple[int, np.ndarray]]:
+def make_groups(samples, indices: np.ndarray, per_demo: int, rng, windows: bool = False) -> list[tuple[int, np.ndarray]]:
     """Shuffled (demonstration, samples) groups: each variation's samples of `indices` in chunks of
     `per_demo`, each chunk with a random demonstration of that variation (samples of a variation
-    without any demonstration are left out)."""
+    without any demonstration are left out). A chunk holds random samples of the variation, or,
+    with `windows`, consecutive samples of one episode in step order (`samples.step`), each
+    episode cut into chunks from a random offset (its first chunk may be shorter)."""
     groups = []
     for v in np.unique(samples.variation[indices]):
         demos = np.flatnonzero(samples.demo_variation == v)
         if not len(demos):
             continue
-        mine = rng.permutation(indices[samples.variation[indices] == v])
-        groups += [(int(rng.choice(demos)), mine[i:i + per_demo]) for i in range(0, len(mine), per_demo)]
+        mine = indices[samples.variation[indices] == v]
+        chunks = _windows(samples, mine, per_demo, rng) if windows else _chunks(rng.permutation(mine), per_demo)
+        groups += [(int(rng.choice(demos)), chunk) for chunk in chunks]
     return [groups[i] for i in rng.permutation(len(groups))]
+
+
+def _chunks(indices: np.ndarray, size: int) -> list[np.ndarray]:
+    return [indices[i:i + size] for i in range(0, len(indices), size)]
+
+
+def _windows(samples, indices: np.ndarray, size: int, rng) -> list[np.ndarray]:
+    """Each episode's samples of `indices` in step order, cut every `size` from a random offset."""
+    ordered = indices[np.lexsort((samples.step[indices], samples.episode[indices]))]
+    episodes = np.split(ordered, np.flatnonzero(np.diff(samples.episode[ordered])) + 1)
+    return [w for ep in episodes for w in np.split(ep, np.arange(int(rng.integers(0, size)), len(ep), size))
+            if len(w)]
 
 
 def writes_model(val_loss: float, best_so_far: float, cfg) -> bool:

@@ -318,6 +318,8 @@ def test_the_embedding_feed_scores_what_the_frame_feed_scores_and_refits_a_one_m
     (["--variant", "mosaic-cod-gt-bb", "--modules", "place"], 2, "--modules trains some modules on a trained backbone"),
     (["--variant", "mosaic-p", "--place-box", "held"], 2, "sees no detector boxes: --place-box is for the others"),
     (["--variant", "mosaic-cod-gt-bb", "--only-boxed-places"], 2, "--only-boxed-places is for the others"),
+    (["--variant", "mosaic-p", "--init-from", "{tmp}/p", "--modules", "control", "--inverse-weight", "1"], 2,
+     "--inverse-weight / --contrastive-weight train the backbone: not with --modules"),
 ])
 def test_train_policy_bad_input_is_one_line_before_any_rendering(tmp_path, capsys, argv, code, message):
     from tamp.cli import main
@@ -874,3 +876,97 @@ def test_with_held_out_variations_the_last_epoch_is_written_and_the_lowest_only_
     assert epoch_summary(summary, False) == "best validation loss 1.0000 after 3 epochs"
     assert epoch_summary(summary, True) == ("validation loss on the held-out variations 4.0000 after 3 epochs "
                                             "(the model written; lowest 1.0000 at epoch 2)")
+
+
+def test_windows_are_consecutive_steps_of_one_episode_and_cover_every_sample_once():
+    import numpy as np
+
+    from skills.demo_groups import make_groups
+
+    steps = synthetic_steps(n=48)  # 8 episodes of 6 samples, steps 0, 4, ..., 20
+    shuffled = np.random.default_rng(3).permutation(len(steps))
+    groups = make_groups(steps, shuffled, 4, np.random.default_rng(0), windows=True)
+    assert sorted(np.concatenate([g for _, g in groups]).tolist()) == list(range(48))
+    for demo, g in groups:
+        assert len(set(steps.episode[g])) == 1 and 1 <= len(g) <= 4
+        assert (np.diff(steps.step[g]) == 4).all()
+        assert steps.demo_variation[demo] == steps.variation[g[0]]
+    assert any(len(g) < 4 for _, g in groups) and any(len(g) == 4 for _, g in groups)
+
+
+def test_successor_pairs_are_the_next_policy_step_in_the_same_window_and_positives_stay_in_it():
+    from skills.policy.occp.auxiliary import successor_pairs, window_positives
+
+    batch = {"group": torch.tensor([0, 0, 0, 1, 1, 2]), "episode": torch.tensor([5, 5, 5, 7, 7, 5]),
+             "step": torch.tensor([0, 4, 8, 0, 8, 12])}
+    now, then = successor_pairs(batch, 4)
+    assert list(zip(now.tolist(), then.tolist())) == [(0, 1), (1, 2)]  # 8 -> 12 is another window
+    torch.manual_seed(0)
+    draws = torch.stack([window_positives(batch["group"]) for _ in range(200)])
+    assert set(draws[:, 0].tolist()) == {0, 1, 2} and set(draws[:, 3].tolist()) == {3, 4}
+    assert set(draws[:, 5].tolist()) == {5}
+
+
+def test_the_auxiliary_losses_fall_on_a_tiny_batch_and_the_target_follows_by_ema():
+    from skills.policy.occp.auxiliary import MOMENTUM, MosaicAuxiliary
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    net = PolicyNet(PolicyConfig(variant="mosaic-p", **TINY_POLICY))
+    aux = MosaicAuxiliary(net, 1.0, 1.0)
+    batch = {**tiny_batch(n=8, per_demo=4), "group": torch.tensor([0] * 4 + [1] * 4),
+             "episode": torch.tensor([0] * 4 + [1] * 4), "step": torch.tensor([0, 4, 8, 12] * 2)}
+    start = [p.clone() for p in aux.target_backbone.parameters()]
+    opt = torch.optim.Adam(list(net.parameters()) + aux.trainable(), lr=3e-3)
+    inverse, contrast = [], []
+    for _ in range(40):
+        z = net.embed(batch)
+        losses = aux.inverse_loss(net, batch, z), aux.contrastive_loss(batch, z)
+        opt.zero_grad()
+        sum(losses).backward()
+        opt.step()
+        aux.update_target(net)
+        inverse.append(losses[0].item())
+        contrast.append(losses[1].item())
+    assert inverse[-1] < 0.9 * inverse[0] and sum(contrast[-5:]) < 0.9 * sum(contrast[:5])
+    moved = [(t - s).abs().max().item() for t, s in zip(aux.target_backbone.parameters(), start)]
+    gap = [(t - o).abs().max().item() for t, o in zip(aux.target_backbone.parameters(), net.backbone.parameters())]
+    assert max(moved) > 0 and max(gap) > 0  # it moves towards the online backbone, slowly
+    assert not any(p.requires_grad for p in aux.target_backbone.parameters()) and 0 < 1 - MOMENTUM < 0.01
+
+
+def test_training_with_the_auxiliary_losses_resumes_where_it_stopped_and_ships_the_policy_alone(tmp_path, monkeypatch):
+    import skills.policy.occp.train as policy_train
+    from safetensors.torch import load_file
+    from skills.policy.occp.checkpoint import load_policy
+    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
+
+    steps = synthetic_steps(n=48)
+    model_cfg = PolicyConfig(variant="mosaic-p", **TINY_POLICY)
+    cfg = PolicyTrainConfig(epochs=2, demos_per_batch=2, steps_per_demo=3, warmup_steps=2, val_fraction=0.25,
+                            seed=1, inverse_weight=1.0, contrastive_weight=1.0)
+    real_save = policy_train.save_training_state
+
+    def save_then_die(*args):
+        real_save(*args)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(policy_train, "save_training_state", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "resumed", {"env": "blocks"}, progress=False)
+    monkeypatch.setattr(policy_train, "save_training_state", real_save)
+    policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "resumed", {"env": "blocks"}, progress=False)
+    summary = policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "straight", {"env": "blocks"},
+                                 progress=False)
+    a = load_file(str(tmp_path / "resumed" / ".train-state" / "state.safetensors"))
+    b = load_file(str(tmp_path / "straight" / ".train-state" / "state.safetensors"))
+    assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
+    assert any(k.startswith("model.aux.target_backbone.") for k in a)
+    shipped = load_file(str(tmp_path / "straight" / "model.safetensors"))
+    assert not any("aux" in k or "target" in k for k in shipped)
+    net, config = load_policy(tmp_path / "straight", "blocks")
+    assert config["training"]["inverse_weight"] == 1.0 and summary["epochs"] == 2
+    with pytest.raises(ValueError, match="auxiliary losses train the backbone"):
+        policy_train.train(steps, steps.boxes, model_cfg, PolicyTrainConfig(modules=["control"], inverse_weight=1.0),
+                           tmp_path / "x", {"env": "blocks"}, start=net, progress=False)

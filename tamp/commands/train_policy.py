@@ -4,7 +4,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, epoch_summary,
-                            holdout_variations, output_folder, positive)
+                            holdout_variations, non_negative, output_folder, positive)
 from tamp.exitcodes import SUCCESS
 
 
@@ -62,6 +62,13 @@ def add_parser(sub) -> None:
                         "--backbone-from policy's backbone (comma-separated: reach, place for mosaic-cod, "
                         "control for the others), the backbone and other modules frozen: their control "
                         "embeddings are computed once, so an epoch takes seconds (default: the whole network)")
+    p.add_argument("--inverse-weight", type=non_negative(float), default=t.inverse_weight, metavar="W",
+                   help="weight of MOSAIC's inverse-dynamics loss (the action from the embeddings of two "
+                        "consecutive steps; MOSAIC: 1); with either auxiliary weight, training batches are "
+                        "windows of consecutive steps (default: 0, off)")
+    p.add_argument("--contrastive-weight", type=non_negative(float), default=t.contrastive_weight, metavar="W",
+                   help="weight of MOSAIC's temporal contrastive (InfoNCE) loss against a momentum backbone "
+                        "(MOSAIC: 1; default: 0, off)")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
     add_verbose(p)
     p.set_defaults(run=run)
@@ -80,6 +87,8 @@ def run(args) -> int:
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat)
     holdout = holdout_variations(args.env, args.holdout_variations)
+    if args.modules and (args.inverse_weight or args.contrastive_weight):
+        raise UsageError("--inverse-weight / --contrastive-weight train the backbone: not with --modules")
     start = backbone = None
     if args.backbone_from is not None:  # checked before any rendering
         from dataclasses import replace
@@ -152,7 +161,8 @@ def run(args) -> int:
     print(f"{rendered} samples of {len(set(steps.episode))} episodes ({grasp_copies} grasp-phase samples "
           f"also for the reaching module), {len(steps.demos)} demonstrations, {len(set(steps.variation))} variations")
     cfg = PolicyTrainConfig(epochs=args.epochs, lr=args.lr, demos_per_batch=args.batch_demos,
-                            holdout_variations=holdout, seed=args.seed, modules=modules)
+                            holdout_variations=holdout, seed=args.seed, modules=modules,
+                            inverse_weight=args.inverse_weight, contrastive_weight=args.contrastive_weight)
     metadata = {"env": args.env, "code_version": __version__, "cod": str(args.cod) if detector is not None else None,
                 **({"place_box": place_box} if detector is not None else {}),
                 "data": {"datasets": [str(p) for p in args.data], "samples": rendered,

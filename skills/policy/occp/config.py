@@ -86,7 +86,9 @@ class PolicyTrainConfig:
     With `modules` (e.g. ["place"]) only those control modules of a trained policy are trained (or
     all of them fresh, on another policy's backbone), on control embeddings of the frozen backbone
     computed once (`skills.policy.occp.feeds.EmbeddingFeed`); a batch is then
-    `demos_per_batch * steps_per_demo` samples."""
+    `demos_per_batch * steps_per_demo` samples. `inverse_weight` and `contrastive_weight` add
+    MOSAIC's auxiliary losses (`skills.policy.occp.auxiliary`; whole-network training only), its
+    batches then windows of consecutive steps."""
 
     epochs: int = 10
     demos_per_batch: int = 8
@@ -100,3 +102,5 @@ class PolicyTrainConfig:
     seed: int = 0
     modules: list[str] = field(default_factory=list)  # train only these control modules (backbone frozen)
     demos_per_sample: int = 2  # with `modules`: demonstrations each sample's control embedding is made with
+    inverse_weight: float = 0.0  # MOSAIC's inverse-dynamics loss (skills.policy.occp.auxiliary); MOSAIC: 1
+    contrastive_weight: float = 0.0  # MOSAIC's temporal contrastive loss; MOSAIC: 1

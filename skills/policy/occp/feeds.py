@@ -19,12 +19,12 @@ import numpy as np
 import torch
 
 from skills.demo_groups import make_groups
-from skills.policy import mixture
 
 
 def batch_of(steps, groups, boxes: np.ndarray) -> dict:
     """The tensors `PolicyNet.loss` takes, for `groups`; `boxes` (N, 2, 4) are the inputs the
-    variant sees (ground truth or detector), NaN (out of view, not detected) as 0."""
+    variant sees (ground truth or detector), NaN (out of view, not detected) as 0. `episode`,
+    `step` and `group` (the index of a sample's group) are what the auxiliary losses pair by."""
     idx = np.concatenate([g for _, g in groups])
     image = lambda a: torch.from_numpy(a).float().div_(255)
     # contiguous: a channels-last batch of 3 crashes torch 2.14's CPU convolution backward
@@ -34,29 +34,45 @@ def batch_of(steps, groups, boxes: np.ndarray) -> dict:
             "boxes": torch.from_numpy(np.nan_to_num(boxes[idx], nan=0.0)),
             "proprio": torch.from_numpy(steps.proprio[idx]),
             "placing": torch.from_numpy(steps.placing[idx]),
-            "actions": torch.from_numpy(steps.actions[idx])}
+            "actions": torch.from_numpy(steps.actions[idx]),
+            "episode": torch.from_numpy(steps.episode[idx]), "step": torch.from_numpy(steps.step[idx]),
+            "group": torch.repeat_interleave(torch.arange(len(groups)), torch.tensor([len(g) for _, g in groups]))}
 
 
 class FrameFeed:
-    """The whole network, batches of (demonstration, samples) groups of rendered frames."""
+    """The whole network, batches of (demonstration, samples) groups of rendered frames; with
+    `aux` (`skills.policy.occp.auxiliary.MosaicAuxiliary`) the groups of training batches are
+    windows of consecutive steps and its losses are added to behaviour cloning (validation
+    stays behaviour cloning alone)."""
 
-    def __init__(self, model, steps, boxes, cfg, train_idx, val_idx):
-        self.model, self.steps, self.boxes, self.cfg, self.train_idx = model, steps, boxes, cfg, train_idx
+    def __init__(self, model, steps, boxes, cfg, train_idx, val_idx, aux=None):
+        self.model, self.steps, self.boxes, self.cfg, self.train_idx, self.aux = \
+            model, steps, boxes, cfg, train_idx, aux
         self.val_groups = make_groups(steps, val_idx, cfg.steps_per_demo, np.random.default_rng([cfg.seed, 10**6]))
-        self.batches_per_epoch = -(-len(make_groups(steps, train_idx, cfg.steps_per_demo, np.random.default_rng(0)))
-                                   // cfg.demos_per_batch)
+        self.batches_per_epoch = -(-len(self._groups(np.random.default_rng(0))) // cfg.demos_per_batch)
+
+    def _groups(self, rng) -> list:
+        return make_groups(self.steps, self.train_idx, self.cfg.steps_per_demo, rng, windows=self.aux is not None)
 
     def parameters(self):
-        return self.model.parameters()
+        return list(self.model.parameters()) + (self.aux.trainable() if self.aux is not None else [])
 
     def epoch(self, epoch: int) -> list:
-        groups = make_groups(self.steps, self.train_idx, self.cfg.steps_per_demo,
-                             np.random.default_rng([self.cfg.seed, epoch]))
+        groups = self._groups(np.random.default_rng([self.cfg.seed, epoch]))
         return [groups[i:i + self.cfg.demos_per_batch] for i in range(0, len(groups), self.cfg.demos_per_batch)]
 
-    def loss(self, chunk) -> tuple[torch.Tensor, int]:
-        """(mean loss of the batch, its samples)."""
-        return self.model.loss(batch_of(self.steps, chunk, self.boxes)), sum(len(g) for _, g in chunk)
+    def loss(self, chunk, aux: bool = True) -> tuple[torch.Tensor, int]:
+        """(mean loss of the batch, its samples); `aux=False`: behaviour cloning alone."""
+        batch, n = batch_of(self.steps, chunk, self.boxes), sum(len(g) for _, g in chunk)
+        z = self.model.embed(batch)
+        loss = self.model.bc_loss(z, batch)
+        if aux and self.aux is not None:
+            loss = loss + self.aux.loss(self.model, batch, z)
+        return loss, n
+
+    def after_step(self) -> None:
+        if self.aux is not None:
+            self.aux.update_target(self.model)
 
     def val_loss(self) -> float | None:
         """The mean validation loss; None without validation samples."""
@@ -65,7 +81,7 @@ class FrameFeed:
         total, count = 0.0, 0
         with torch.no_grad():
             for i in range(0, len(self.val_groups), self.cfg.demos_per_batch):
-                loss, n = self.loss(self.val_groups[i:i + self.cfg.demos_per_batch])
+                loss, n = self.loss(self.val_groups[i:i + self.cfg.demos_per_batch], aux=False)
                 total, count = total + loss.item() * n, count + n
         return total / count
 
@@ -116,8 +132,10 @@ class EmbeddingFeed:
 
     def loss(self, idx, part: dict | None = None) -> tuple[torch.Tensor, int]:
         d = {k: v[idx] for k, v in (self._train if part is None else part).items()}
-        params = self.model.control_params(d["z"], d["boxes"], d["proprio"], d["placing"])
-        return mixture.nll(params, d["actions"], self.model.config.bins), len(d["z"])
+        return self.model.bc_loss(d["z"], d), len(d["z"])
+
+    def after_step(self) -> None:
+        pass
 
     def val_loss(self) -> float | None:
         if not self.val_groups:

@@ -158,5 +158,9 @@ class PolicyNet(nn.Module):
 
     def loss(self, batch: dict) -> torch.Tensor:
         """Behaviour cloning (eq. 3.6): the negative log-likelihood of the expert's actions."""
-        params = self.control_params(self.embed(batch), batch.get("boxes"), batch.get("proprio"), batch.get("placing"))
+        return self.bc_loss(self.embed(batch), batch)
+
+    def bc_loss(self, z: torch.Tensor, batch: dict) -> torch.Tensor:
+        """`loss` from the batch's control embeddings z."""
+        params = self.control_params(z, batch.get("boxes"), batch.get("proprio"), batch.get("placing"))
         return mixture.nll(params, batch["actions"], self.config.bins)

@@ -3,7 +3,9 @@ AdamW, gradient-norm clipping, warm-up and cosine decay, the control modules' in
 by the training samples' statistics, the validation split by whole agent episodes (or, with `holdout_variations`,
 whole variations: the thesis' Table 3.12). What is trained and how batches are made is the feed's
 (`skills.policy.occp.feeds`): the whole network on rendered frames, or, with `modules`, only
-those control modules on the frozen backbone's control embeddings. Deterministic for a seed and
+those control modules on the frozen backbone's control embeddings; MOSAIC's auxiliary losses
+(`skills.policy.occp.auxiliary`) are added where the configuration weights them (the epoch's
+training loss is then the sum; the validation loss stays behaviour cloning). Deterministic for a seed and
 resumable after a kill: the state goes to OUT/.train-state/ after every epoch and the best model
 to OUT/ (with `holdout_variations` the last epoch's: `skills.demo_groups.writes_model`).
 """
@@ -18,6 +20,7 @@ import torch
 
 from planner.train_state import load_training_state, save_training_state, warmup_cosine
 from skills.demo_groups import split_episodes, writes_model
+from skills.policy.occp.auxiliary import MosaicAuxiliary
 from skills.policy.occp.checkpoint import save_policy
 from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
 from skills.policy.occp.data import PolicySteps
@@ -34,7 +37,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     fresh; a resumed state overrides them. With `cfg.modules`, only those modules train, on the
     frozen backbone of `start` or `backbone`.
     ValueError for `cfg.modules` without either, naming a module the variant does not have, or,
-    on a `backbone` alone, leaving out one of the (fresh) modules."""
+    on a `backbone` alone, leaving out one of the (fresh) modules, or with auxiliary losses."""
     from tqdm import tqdm
 
     if cfg.modules and ((start is None and backbone is None) or not set(cfg.modules) <= set(model_cfg.modules)):
@@ -43,6 +46,8 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     if cfg.modules and start is None and set(cfg.modules) != set(model_cfg.modules):
         raise ValueError(f"fresh control modules on a frozen backbone: train all of {list(model_cfg.modules)}, "
                          f"not {cfg.modules}")
+    if cfg.modules and (cfg.inverse_weight or cfg.contrastive_weight):
+        raise ValueError("the auxiliary losses train the backbone: they do not go with training only some modules")
     out = Path(out_dir)
     torch.manual_seed(cfg.seed)
     model = PolicyNet(model_cfg)
@@ -55,12 +60,15 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
         model.standardise_inputs(torch.from_numpy(np.nan_to_num(boxes[train_idx], nan=0.0)),
                                  torch.from_numpy(steps.proprio[train_idx]), keep_outputs=start is not None)
     info = {"epoch": 0, "best_val": float("inf"), "history": [], "train_seconds": 0.0}
+    aux = MosaicAuxiliary(model, cfg.inverse_weight, cfg.contrastive_weight) \
+        if cfg.inverse_weight or cfg.contrastive_weight else None
+    state = model if aux is None else torch.nn.ModuleDict({"policy": model, "aux": aux})  # what resuming restores
     feed = (EmbeddingFeed(model, steps, boxes, cfg, train_idx, val_idx, progress) if cfg.modules
-            else FrameFeed(model, steps, boxes, cfg, train_idx, val_idx))
+            else FrameFeed(model, steps, boxes, cfg, train_idx, val_idx, aux))
     opt = torch.optim.AdamW(feed.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     sched = warmup_cosine(opt, cfg.warmup_steps, max(1, feed.batches_per_epoch * cfg.epochs))
     if resume:
-        info = load_training_state(out / ".train-state", model, opt, sched) or info
+        info = load_training_state(out / ".train-state", state, opt, sched) or info
     for epoch in range(info["epoch"], cfg.epochs):
         model.train()
         torch.manual_seed(cfg.seed * 100_003 + epoch)
@@ -75,6 +83,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
             torch.nn.utils.clip_grad_norm_(feed.parameters(), cfg.grad_clip)
             opt.step()
             sched.step()
+            feed.after_step()
             total, seen = total + loss.item() * n, seen + n
             bar.set_postfix(loss=f"{total / seen:.3f}", sps=f"{seen / (time.perf_counter() - began):.1f}")
         seconds = time.perf_counter() - began
@@ -91,6 +100,6 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
                        "samples_per_second": seen / seconds}
             save_policy(model, out, {**metadata, "training": {**asdict(cfg), **summary}})
         info["epoch"] = epoch + 1
-        save_training_state(out / ".train-state", model, opt, sched, info)
+        save_training_state(out / ".train-state", state, opt, sched, info)
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],
             "train_seconds": info["train_seconds"]}
