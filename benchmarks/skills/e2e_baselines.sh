@@ -4,7 +4,9 @@
 # checkpoints/README.md gives what each shipped OCCP had), then 16 x 10 x 1 rollouts
 # (benchmarks/skills/run.py). The variants: no box (mosaic-p), the detector's target box
 # (mosaic-ctod-p), the simulator's boxes to a reaching and a placing module (mosaic-cod-gt-bb-p);
-# VARIANTS (space-separated) picks others or some. A network and its rollouts take about 2 hours
+# VARIANTS (space-separated) picks others or some. Each trains with MOSAIC's auxiliary losses
+# (AUX, default "--inverse-weight 1 --contrastive-weight 1", MOSAIC's weights; AUX="" trains
+# without them, as checkpoints/mosaic-pick-place was). A network and its rollouts take about 2 hours
 # on the 2-core development machine, so the script resumes: rerun it after a kill or in a later
 # session (a finished step is skipped; train-policy resumes its own runs).
 #   bash benchmarks/skills/e2e_baselines.sh ENV COD OUT_PREFIX DATASET...
@@ -19,7 +21,7 @@ for variant in ${VARIANTS:-mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p}; do
     [[ $variant == mosaic || $variant == mosaic-p || $variant == *-gt-bb* ]] || detector=(--cod "$cod")
     if [[ ! -e "$out/.baseline-trained" ]]; then
         tamp train-policy --variant "$variant" --env "$env" --data "$@" ${detector[@]+"${detector[@]}"} \
-            --epochs "${EPOCHS:-30}" --render-workers 2 --out "$out"
+            ${AUX---inverse-weight 1 --contrastive-weight 1} --epochs "${EPOCHS:-30}" --render-workers 2 --out "$out"
         touch "$out/.baseline-trained"
     fi
     if [[ ! -e "$out/.baseline-evaluated" ]]; then
