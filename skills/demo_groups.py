@@ -27,8 +27,9 @@ def make_groups(samples, indices: np.ndarray, per_demo: int, rng, windows: bool 
     """Shuffled (demonstration, samples) groups: each variation's samples of `indices` in chunks of
     `per_demo`, each chunk with a random demonstration of that variation (samples of a variation
     without any demonstration are left out). A chunk holds random samples of the variation, or,
-    with `windows`, consecutive samples of one episode in step order (`samples.step`), each
-    episode cut into chunks from a random offset (its first chunk may be shorter)."""
+    with `windows`, the samples of one episode in step order (`samples.step`; consecutive steps
+    where `indices` holds them all), each episode cut every `per_demo` from a random offset (so
+    its first and last chunks may be shorter, and an epoch's count of chunks varies a little)."""
     groups = []
     for v in np.unique(samples.variation[indices]):
         demos = np.flatnonzero(samples.demo_variation == v)

@@ -318,7 +318,7 @@ def test_the_embedding_feed_scores_what_the_frame_feed_scores_and_refits_a_one_m
     (["--variant", "mosaic-cod-gt-bb", "--modules", "place"], 2, "--modules trains some modules on a trained backbone"),
     (["--variant", "mosaic-p", "--place-box", "held"], 2, "sees no detector boxes: --place-box is for the others"),
     (["--variant", "mosaic-cod-gt-bb", "--only-boxed-places"], 2, "--only-boxed-places is for the others"),
-    (["--variant", "mosaic-p", "--init-from", "{tmp}/p", "--modules", "control", "--inverse-weight", "1"], 2,
+    (["--variant", "mosaic-p", "--modules", "control", "--inverse-weight", "1"], 2,
      "--inverse-weight / --contrastive-weight train the backbone: not with --modules"),
 ])
 def test_train_policy_bad_input_is_one_line_before_any_rendering(tmp_path, capsys, argv, code, message):
@@ -891,11 +891,13 @@ def test_windows_are_consecutive_steps_of_one_episode_and_cover_every_sample_onc
         assert len(set(steps.episode[g])) == 1 and 1 <= len(g) <= 4
         assert (np.diff(steps.step[g]) == 4).all()
         assert steps.demo_variation[demo] == steps.variation[g[0]]
-    assert any(len(g) < 4 for _, g in groups) and any(len(g) == 4 for _, g in groups)
+    other = make_groups(steps, shuffled, 4, np.random.default_rng(1), windows=True)
+    cuts = lambda gs: sorted(tuple(g) for _, g in gs)
+    assert cuts(other) != cuts(groups)  # the cut points move with the rng
 
 
 def test_successor_pairs_are_the_next_policy_step_in_the_same_window_and_positives_stay_in_it():
-    from skills.policy.occp.auxiliary import successor_pairs, window_positives
+    from skills.policy.occp.auxiliary import other_copies, successor_pairs, window_positives
 
     batch = {"group": torch.tensor([0, 0, 0, 1, 1, 2]), "episode": torch.tensor([5, 5, 5, 7, 7, 5]),
              "step": torch.tensor([0, 4, 8, 0, 8, 12])}
@@ -905,6 +907,10 @@ def test_successor_pairs_are_the_next_policy_step_in_the_same_window_and_positiv
     draws = torch.stack([window_positives(batch["group"]) for _ in range(200)])
     assert set(draws[:, 0].tolist()) == {0, 1, 2} and set(draws[:, 3].tolist()) == {3, 4}
     assert set(draws[:, 5].tolist()) == {5}
+    copied = {"group": torch.tensor([0, 0, 0]), "episode": torch.tensor([2, 2, 2]), "step": torch.tensor([0, 4, 4])}
+    assert list(zip(*successor_pairs(copied, 4))) == [(0, 1)]  # a grasp-phase copy: the first one
+    mask = other_copies(copied, torch.tensor([1, 2, 0]))
+    assert mask.tolist() == [[False, False, True], [False, True, False], [False, False, False]]
 
 
 def test_the_auxiliary_losses_fall_on_a_tiny_batch_and_the_target_follows_by_ema():
@@ -917,7 +923,6 @@ def test_the_auxiliary_losses_fall_on_a_tiny_batch_and_the_target_follows_by_ema
     aux = MosaicAuxiliary(net, 1.0, 1.0)
     batch = {**tiny_batch(n=8, per_demo=4), "group": torch.tensor([0] * 4 + [1] * 4),
              "episode": torch.tensor([0] * 4 + [1] * 4), "step": torch.tensor([0, 4, 8, 12] * 2)}
-    start = [p.clone() for p in aux.target_backbone.parameters()]
     opt = torch.optim.Adam(list(net.parameters()) + aux.trainable(), lr=3e-3)
     inverse, contrast = [], []
     for _ in range(40):
@@ -930,10 +935,13 @@ def test_the_auxiliary_losses_fall_on_a_tiny_batch_and_the_target_follows_by_ema
         inverse.append(losses[0].item())
         contrast.append(losses[1].item())
     assert inverse[-1] < 0.9 * inverse[0] and sum(contrast[-5:]) < 0.9 * sum(contrast[:5])
-    moved = [(t - s).abs().max().item() for t, s in zip(aux.target_backbone.parameters(), start)]
-    gap = [(t - o).abs().max().item() for t, o in zip(aux.target_backbone.parameters(), net.backbone.parameters())]
-    assert max(moved) > 0 and max(gap) > 0  # it moves towards the online backbone, slowly
-    assert not any(p.requires_grad for p in aux.target_backbone.parameters()) and 0 < 1 - MOMENTUM < 0.01
+    before = [t.clone() for t in aux.target_backbone.parameters()]
+    aux.update_target(net)
+    for t, b, o in zip(aux.target_backbone.parameters(), before, net.backbone.parameters()):
+        assert torch.allclose(t, MOMENTUM * b + (1 - MOMENTUM) * o, atol=1e-7)
+    assert max((b - o).abs().max().item() for b, o in zip(before, net.backbone.parameters())) > 1e-3
+    assert not any(p.requires_grad for p in aux.target_backbone.parameters())
+    assert not hasattr(MosaicAuxiliary(net, 1.0, 0.0), "target_backbone")  # only what a weight uses
 
 
 def test_training_with_the_auxiliary_losses_resumes_where_it_stopped_and_ships_the_policy_alone(tmp_path, monkeypatch):
@@ -967,6 +975,13 @@ def test_training_with_the_auxiliary_losses_resumes_where_it_stopped_and_ships_t
     assert not any("aux" in k or "target" in k for k in shipped)
     net, config = load_policy(tmp_path / "straight", "blocks")
     assert config["training"]["inverse_weight"] == 1.0 and summary["epochs"] == 2
+    from planner.errors import CheckpointError
+
+    other = PolicyTrainConfig(**{**cfg.__dict__, "epochs": 3, "contrastive_weight": 0.5})
+    with pytest.raises(CheckpointError, match="--contrastive-weight 1, not 1 / 0.5: give those or --no-resume"):
+        policy_train.train(steps, steps.boxes, model_cfg, other, tmp_path / "straight", {"env": "blocks"},
+                           progress=False)
+    assert "train_auxiliary_loss" in summary["history"][0]
     with pytest.raises(ValueError, match="auxiliary losses train the backbone"):
         policy_train.train(steps, steps.boxes, model_cfg, PolicyTrainConfig(modules=["control"], inverse_weight=1.0),
                            tmp_path / "x", {"env": "blocks"}, start=net, progress=False)

@@ -1,25 +1,30 @@
 """MOSAIC's two auxiliary losses (Zhao et al. 2022), added to behaviour cloning when the training
 configuration weights them (`PolicyTrainConfig.inverse_weight`, `.contrastive_weight`; MOSAIC
-weights both 1). They shape the backbone only, so they need the whole network in training
-(`FrameFeed`) and consecutive samples: with either weight on, a batch's groups are windows of
+weights both 1). They are there to shape the backbone, so they need the whole network in training
+(`FrameFeed`), and they need consecutive samples: with either weight on, a batch's groups are windows of
 consecutive policy steps of one agent episode (`skills.demo_groups.make_groups(windows=True)`),
 as MOSAIC trains on windows of 7 consecutive frames.
 
 - Inverse dynamics: from the control embeddings of steps t and t + 1 of a window, an MLP makes an
   embedding that the sample's own control module (with t's box and proprioception) turns into
   the action mixture; the loss is the NLL of the expert's action at t. The control module is
-  shared with behaviour cloning, as MOSAIC shares its action head.
+  shared with behaviour cloning, as MOSAIC shares its action head; in the variants whose control
+  modules gate z (all but `mosaic`, see `ControlModule`) the inverse embedding passes the same
+  gate, so the loss reaches the backbone as far as the gate has opened.
 - Temporal contrast (InfoNCE, as MOSAIC's ATC-style module): a sample's control embedding,
   projected and passed through a predictor, must pick out, among every sample of the batch, the
   momentum (EMA) backbone's projected embedding of a random step of its own window (possibly
   itself) seen under a strong augmentation (a random shift of up to 1/16 of the image, brightness
-  and contrast jitter); scores are bilinear (a learned W), the loss their cross-entropy.
+  and contrast jitter); scores are bilinear (a learned W), the loss their cross-entropy. Other
+  copies of the positive's frame (mosaic-cod's grasp-phase samples appear twice,
+  `data.grasp_for_both_modules`) are left out of its negatives.
   MOSAIC contrasts two levels (the encoder's features before and after attention); here only the
   control embedding after attention is contrasted, and the target projection follows the online
   one by EMA too.
 
-The target backbone is updated after every optimiser step (`update_target`). Everything here is
-saved in the training state, nothing in the policy's checkpoint.
+The target backbone is updated after every optimiser step (`update_target`). Only the parts of
+a weighted loss are built; everything here is saved in the training state, nothing in the
+policy's checkpoint.
 """
 from __future__ import annotations
 
@@ -46,14 +51,16 @@ class MosaicAuxiliary(nn.Module):
         e = policy.config.embedding
         self.inverse_weight, self.contrastive_weight = inverse_weight, contrastive_weight
         self.repeat = policy.config.action_repeat
-        self.inverse = nn.Sequential(nn.Linear(2 * e, HIDDEN), nn.ReLU(inplace=True), nn.Linear(HIDDEN, e),
-                                     nn.LayerNorm(e))
-        self.project = nn.Sequential(nn.Linear(e, HIDDEN), nn.ReLU(inplace=True), nn.Linear(HIDDEN, PROJECTION),
-                                     nn.LayerNorm(PROJECTION))
-        self.predict = nn.Linear(PROJECTION, PROJECTION)
-        self.bilinear = nn.Parameter(torch.eye(PROJECTION))
-        self.target_backbone = copy.deepcopy(policy.backbone).requires_grad_(False)
-        self.target_project = copy.deepcopy(self.project).requires_grad_(False)
+        if inverse_weight:
+            self.inverse = nn.Sequential(nn.Linear(2 * e, HIDDEN), nn.ReLU(inplace=True), nn.Linear(HIDDEN, e),
+                                         nn.LayerNorm(e))
+        if contrastive_weight:
+            self.project = nn.Sequential(nn.Linear(e, HIDDEN), nn.ReLU(inplace=True),
+                                         nn.Linear(HIDDEN, PROJECTION), nn.LayerNorm(PROJECTION))
+            self.predict = nn.Linear(PROJECTION, PROJECTION)
+            self.bilinear = nn.Parameter(torch.eye(PROJECTION))
+            self.target_backbone = copy.deepcopy(policy.backbone).requires_grad_(False)
+            self.target_project = copy.deepcopy(self.project).requires_grad_(False)
 
     def trainable(self) -> list[nn.Parameter]:
         """The parameters the optimiser updates (the target copies follow by EMA)."""
@@ -87,13 +94,16 @@ class MosaicAuxiliary(nn.Module):
             tokens = tokens.repeat_interleave(batch["per_demo"], dim=0)
             keys = self.target_project(self.target_backbone(strong_view(batch["images"]), tokens))
         queries = self.predict(self.project(z))
-        logits = queries @ self.bilinear @ keys.T
+        positive = window_positives(batch["group"])
+        logits = (queries @ self.bilinear @ keys.T).masked_fill(other_copies(batch, positive), float("-inf"))
         logits = logits - logits.max(1, keepdim=True).values.detach()
-        return F.cross_entropy(logits, window_positives(batch["group"]))
+        return F.cross_entropy(logits, positive)
 
     @torch.no_grad()
     def update_target(self, policy) -> None:
         """Move the target backbone and projection towards the online ones by (1 - MOMENTUM)."""
+        if not self.contrastive_weight:
+            return
         for target, online in ((self.target_backbone, policy.backbone), (self.target_project, self.project)):
             for t, o in zip(target.parameters(), online.parameters()):
                 t.lerp_(o, 1 - MOMENTUM)
@@ -112,6 +122,13 @@ def window_positives(group: torch.Tensor) -> torch.Tensor:
     """For each sample, a uniformly drawn sample of its own group (itself included), by torch's RNG."""
     same = (group[:, None] == group[None]).float()
     return torch.multinomial(same, 1).squeeze(1)
+
+
+def other_copies(batch: dict, positive: torch.Tensor) -> torch.Tensor:
+    """(B, B) bool: entry (i, j) where sample j shows the frame of i's positive (same episode and
+    step) and is not that positive itself."""
+    frame = batch["episode"] * (batch["step"].max() + 1) + batch["step"]  # one id per (episode, step)
+    return (frame[positive][:, None] == frame[None]) & (torch.arange(len(frame))[None] != positive[:, None])
 
 
 def strong_view(images: torch.Tensor) -> torch.Tensor:

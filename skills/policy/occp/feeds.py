@@ -61,14 +61,13 @@ class FrameFeed:
         groups = self._groups(np.random.default_rng([self.cfg.seed, epoch]))
         return [groups[i:i + self.cfg.demos_per_batch] for i in range(0, len(groups), self.cfg.demos_per_batch)]
 
-    def loss(self, chunk, aux: bool = True) -> tuple[torch.Tensor, int]:
-        """(mean loss of the batch, its samples); `aux=False`: behaviour cloning alone."""
+    def loss(self, chunk, aux: bool = True) -> tuple[torch.Tensor, int, torch.Tensor]:
+        """(the mean loss the batch is trained on, its samples, the behaviour-cloning part of that
+        loss); `aux=False`: behaviour cloning alone."""
         batch, n = batch_of(self.steps, chunk, self.boxes), sum(len(g) for _, g in chunk)
         z = self.model.embed(batch)
-        loss = self.model.bc_loss(z, batch)
-        if aux and self.aux is not None:
-            loss = loss + self.aux.loss(self.model, batch, z)
-        return loss, n
+        bc = self.model.bc_loss(z, batch)
+        return (bc + self.aux.loss(self.model, batch, z) if aux and self.aux is not None else bc), n, bc
 
     def after_step(self) -> None:
         if self.aux is not None:
@@ -81,7 +80,7 @@ class FrameFeed:
         total, count = 0.0, 0
         with torch.no_grad():
             for i in range(0, len(self.val_groups), self.cfg.demos_per_batch):
-                loss, n = self.loss(self.val_groups[i:i + self.cfg.demos_per_batch], aux=False)
+                loss, n, _ = self.loss(self.val_groups[i:i + self.cfg.demos_per_batch], aux=False)
                 total, count = total + loss.item() * n, count + n
         return total / count
 
@@ -130,9 +129,11 @@ class EmbeddingFeed:
         order = torch.from_numpy(np.random.default_rng([self.cfg.seed, epoch]).permutation(self.pairs))
         return [order[i:i + self.batch] for i in range(0, self.pairs, self.batch)]
 
-    def loss(self, idx, part: dict | None = None) -> tuple[torch.Tensor, int]:
+    def loss(self, idx, part: dict | None = None) -> tuple[torch.Tensor, int, torch.Tensor]:
+        """As `FrameFeed.loss` (behaviour cloning is all there is)."""
         d = {k: v[idx] for k, v in (self._train if part is None else part).items()}
-        return self.model.bc_loss(d["z"], d), len(d["z"])
+        bc = self.model.bc_loss(d["z"], d)
+        return bc, len(d["z"]), bc
 
     def after_step(self) -> None:
         pass

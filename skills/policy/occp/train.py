@@ -4,8 +4,9 @@ by the training samples' statistics, the validation split by whole agent episode
 whole variations: the thesis' Table 3.12). What is trained and how batches are made is the feed's
 (`skills.policy.occp.feeds`): the whole network on rendered frames, or, with `modules`, only
 those control modules on the frozen backbone's control embeddings; MOSAIC's auxiliary losses
-(`skills.policy.occp.auxiliary`) are added where the configuration weights them (the epoch's
-training loss is then the sum; the validation loss stays behaviour cloning). Deterministic for a seed and
+(`skills.policy.occp.auxiliary`) are added where the configuration weights them (the history's
+training and validation losses stay behaviour cloning's, the auxiliary part is logged beside).
+Deterministic for a seed and
 resumable after a kill: the state goes to OUT/.train-state/ after every epoch and the best model
 to OUT/ (with `holdout_variations` the last epoch's: `skills.demo_groups.writes_model`).
 """
@@ -37,7 +38,8 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     fresh; a resumed state overrides them. With `cfg.modules`, only those modules train, on the
     frozen backbone of `start` or `backbone`.
     ValueError for `cfg.modules` without either, naming a module the variant does not have, or,
-    on a `backbone` alone, leaving out one of the (fresh) modules, or with auxiliary losses."""
+    on a `backbone` alone, leaving out one of the (fresh) modules, or `cfg.modules` with auxiliary
+    losses. CheckpointError for a saved state of other auxiliary weights."""
     from tqdm import tqdm
 
     if cfg.modules and ((start is None and backbone is None) or not set(cfg.modules) <= set(model_cfg.modules)):
@@ -69,37 +71,51 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     sched = warmup_cosine(opt, cfg.warmup_steps, max(1, feed.batches_per_epoch * cfg.epochs))
     if resume:
         info = load_training_state(out / ".train-state", state, opt, sched) or info
+        _check_auxiliary(info, cfg, out / ".train-state")
     for epoch in range(info["epoch"], cfg.epochs):
         model.train()
         torch.manual_seed(cfg.seed * 100_003 + epoch)
         batches = feed.epoch(epoch)  # an EmbeddingFeed's embeddings are made here, before the epoch's clock
-        began, total, seen = time.perf_counter(), 0.0, 0
+        began, total, bc_total, seen = time.perf_counter(), 0.0, 0.0, 0
         bar = tqdm(batches, desc=f"train-policy epoch {epoch + 1}/{cfg.epochs}", unit="batch",
                    disable=not progress)
         for batch in bar:
-            loss, n = feed.loss(batch)
+            loss, n, bc = feed.loss(batch)
             opt.zero_grad()
             loss.backward()
             torch.nn.utils.clip_grad_norm_(feed.parameters(), cfg.grad_clip)
             opt.step()
             sched.step()
             feed.after_step()
-            total, seen = total + loss.item() * n, seen + n
+            total, bc_total, seen = total + loss.item() * n, bc_total + bc.item() * n, seen + n
             bar.set_postfix(loss=f"{total / seen:.3f}", sps=f"{seen / (time.perf_counter() - began):.1f}")
         seconds = time.perf_counter() - began
         model.eval()
         val = feed.val_loss()
-        val = total / max(seen, 1) if val is None else val
+        train_bc = bc_total / max(seen, 1)
+        val = train_bc if val is None else val
         info["train_seconds"] += seconds
-        info["history"].append({"epoch": epoch + 1, "train_loss": total / max(seen, 1), "val_loss": val,
-                                "samples_per_second": seen / seconds, "lr": opt.param_groups[0]["lr"]})
+        info["history"].append({"epoch": epoch + 1, "train_loss": train_bc, "val_loss": val,
+                                "samples_per_second": seen / seconds, "lr": opt.param_groups[0]["lr"],
+                                **({"train_auxiliary_loss": (total - bc_total) / max(seen, 1)} if aux else {})})
         written, info["best_val"] = writes_model(val, info["best_val"], cfg), min(val, info["best_val"])
         if written:
             summary = {"epochs_trained": epoch + 1, "val_loss": val, "best_val_loss": info["best_val"],
                        "train_samples": len(train_idx), "val_samples": len(val_idx),
                        "samples_per_second": seen / seconds}
             save_policy(model, out, {**metadata, "training": {**asdict(cfg), **summary}})
-        info["epoch"] = epoch + 1
+        info["epoch"], info["auxiliary_weights"] = epoch + 1, [cfg.inverse_weight, cfg.contrastive_weight]
         save_training_state(out / ".train-state", state, opt, sched, info)
     return {"best_val_loss": info["best_val"], "epochs": info["epoch"], "history": info["history"],
             "train_seconds": info["train_seconds"]}
+
+
+def _check_auxiliary(info: dict, cfg: PolicyTrainConfig, path: Path) -> None:
+    """CheckpointError if the resumed state was trained with other auxiliary-loss weights (a state
+    from before the weights were recorded had none)."""
+    from planner.errors import CheckpointError
+
+    saved, asked = info.get("auxiliary_weights", [0.0, 0.0]), [cfg.inverse_weight, cfg.contrastive_weight]
+    if info["epoch"] and saved != asked:
+        raise CheckpointError(f"the training state was made with --inverse-weight {saved[0]:g} --contrastive-weight "
+                              f"{saved[1]:g}, not {asked[0]:g} / {asked[1]:g}: give those or --no-resume", str(path))
