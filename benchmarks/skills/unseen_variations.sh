@@ -1,11 +1,15 @@
 #!/usr/bin/env bash
 # The thesis' generalisation test (Table 3.12) on Pick-Place: the whole system trained without the
 # variations HOLDOUT (default the thesis' 1, 6, 11, 16) and evaluated on them. The detector is
-# trained as checkpoints/cod-pick-place was, the policy (mosaic-cod-p) from scratch on the DART
-# episodes with that detector's boxes, then its placing module refitted on the frozen backbone,
-# as the shipped occp-pick-place's last step. With --holdout-variations the validation samples
-# are those of the held-out variations, so the best epoch is chosen on them (the trainers print
-# every epoch's loss). Then: the detector scored on the held-out and on the seen variations
+# trained as checkpoints/cod-pick-place was, the policy (mosaic-cod-p) as checkpoints/occp-pick-place
+# was (checkpoints/README.md), each step with this detector's boxes: 10 epochs from scratch on
+# the clean episodes of COD_DATA_DIR, 10 more at lr 1e-3, then 8 + 8 at lr 1e-3 on the DART
+# episodes POLICY_DATASET..., then its placing module refitted on the frozen backbone (about 2
+# hours of training on the 2-core development machine; the first run of this script trained
+# 16 epochs from scratch on the DART episodes alone, which reached nothing, seen or unseen:
+# benchmarks/skills/README.md). With --holdout-variations the validation samples are those of
+# the held-out variations and the trainers write their last epoch (no epoch is chosen on the
+# test variations; they print every epoch's loss). Then: the detector scored on the held-out and on the seen variations
 # (benchmarks/cod/run.py), the policy rolled out on both (benchmarks/skills/run.py; 10 x 3 on the
 # held-out ones, 10 x 1 on the seen), and, as the control, the shipped detector and policy (trained
 # on every variation) on the same held-out scenes (the seeds follow the variation and the
@@ -35,7 +39,7 @@ except ValueError as e:
 print(','.join(str(every.index(v) + 1) for v in held), ','.join(str(i + 1) for i, v in enumerate(every) if v not in held))
 " "$holdout") || exit 2
 read -r holdout seen <<< "$ids"
-cod=$prefix-cod policy=$prefix-occp placed=$prefix-occp-place
+cod=$prefix-cod placed=$prefix-occp-recipe  # (the first run's policy was $prefix-occp-place)
 results=$prefix-results  # the markers of the finished steps, and the held-out variations they were made for
 mkdir -p "$results"
 if [[ -e "$results/holdout" && "$(cat "$results/holdout")" != "$holdout" ]]; then
@@ -60,11 +64,17 @@ score_cod() {  # MODEL VARIATIONS
 score_cod "$cod" "$holdout"
 score_cod "$cod" "$seen"
 score_cod checkpoints/cod-pick-place "$holdout"
-policy_args=(--variant mosaic-cod-p --env pick-place --data "$@" --cod "$cod" --holdout-variations "$holdout"
-             --render-workers 2)
-step policy-trained tamp train-policy "${policy_args[@]}" --epochs 16 --out "$policy"
-step policy-placing-refitted tamp train-policy "${policy_args[@]}" --init-from "$policy" --modules place \
-    --epochs 40 --lr 1e-3 --batch-demos 16 --out "$placed"
+policy_args=(--variant mosaic-cod-p --env pick-place --cod "$cod" --holdout-variations "$holdout" --render-workers 2)
+clean=(--data "$cod_data/ur5e.hdf5" "$cod_data/panda.hdf5") dart=(--data "$@")
+step policy-1-clean tamp train-policy "${policy_args[@]}" "${clean[@]}" --epochs 10 --out "$prefix-occp-clean"
+step policy-2-clean tamp train-policy "${policy_args[@]}" "${clean[@]}" --init-from "$prefix-occp-clean" \
+    --lr 1e-3 --epochs 10 --out "$prefix-occp-clean2"
+step policy-3-dart tamp train-policy "${policy_args[@]}" "${dart[@]}" --init-from "$prefix-occp-clean2" \
+    --lr 1e-3 --epochs 8 --out "$prefix-occp-dart"
+step policy-4-dart tamp train-policy "${policy_args[@]}" "${dart[@]}" --init-from "$prefix-occp-dart" \
+    --lr 1e-3 --epochs 8 --out "$prefix-occp-dart2"
+step policy-5-placing tamp train-policy "${policy_args[@]}" "${dart[@]}" --init-from "$prefix-occp-dart2" \
+    --modules place --epochs 40 --lr 1e-3 --batch-demos 16 --out "$placed"
 rollouts() {  # POLICY VARIATIONS REPEATS
     step "rollouts-$(basename "$1")-${2//,/-}" python benchmarks/skills/run.py --policy "$1" --env pick-place \
         --variations "$2" --episodes 10 --repeats "$3" --workers 2
