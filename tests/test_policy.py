@@ -197,9 +197,32 @@ def synthetic_steps(n=24, seed=0):
         demo_variation=np.array(["blocks/red/green", "blocks/green/slot"] * 2))
 
 
+def train_killed_then_resumed(monkeypatch, train, out):
+    """`train(out)` killed right after its first epoch's state is on disk, then run again (resuming);
+    the second run's summary."""
+    import skills.policy.occp.train as policy_train
+
+    real_save = policy_train.save_training_state
+
+    def save_then_die(*args):
+        real_save(*args)
+        raise KeyboardInterrupt  # the kill
+
+    monkeypatch.setattr(policy_train, "save_training_state", save_then_die)
+    with pytest.raises(KeyboardInterrupt):
+        train(out)
+    monkeypatch.setattr(policy_train, "save_training_state", real_save)
+    return train(out)
+
+
+def training_states(*outs) -> list[dict]:
+    from safetensors.torch import load_file
+
+    return [load_file(str(out / ".train-state" / "state.safetensors")) for out in outs]
+
+
 def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_path, monkeypatch):
     import skills.policy.occp.train as policy_train
-    from safetensors.torch import load_file
     from skills.policy.occp.checkpoint import load_policy
     from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
 
@@ -207,21 +230,10 @@ def test_policy_training_resumes_where_it_stopped_and_reloads_identically(tmp_pa
     model_cfg = PolicyConfig(variant="mosaic-cod", **TINY_POLICY)
     cfg = PolicyTrainConfig(epochs=2, demos_per_batch=2, steps_per_demo=2, warmup_steps=2, val_fraction=0.25,
                             seed=1)
-    real_save = policy_train.save_training_state
-
-    def save_then_die(*args):
-        real_save(*args)
-        raise KeyboardInterrupt  # the kill, right after epoch 1's state is on disk
-
-    monkeypatch.setattr(policy_train, "save_training_state", save_then_die)
-    with pytest.raises(KeyboardInterrupt):
-        policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "resumed", {"env": "blocks"}, progress=False)
-    monkeypatch.setattr(policy_train, "save_training_state", real_save)
-    summary = policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "resumed", {"env": "blocks"},
-                                 progress=False)
-    policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "straight", {"env": "blocks"}, progress=False)
-    a = load_file(str(tmp_path / "resumed" / ".train-state" / "state.safetensors"))
-    b = load_file(str(tmp_path / "straight" / ".train-state" / "state.safetensors"))
+    train = lambda out: policy_train.train(steps, steps.boxes, model_cfg, cfg, out, {"env": "blocks"}, progress=False)
+    summary = train_killed_then_resumed(monkeypatch, train, tmp_path / "resumed")
+    train(tmp_path / "straight")
+    a, b = training_states(tmp_path / "resumed", tmp_path / "straight")
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
     assert summary["epochs"] == 2 and len(summary["history"]) == 2
     net, config = load_policy(tmp_path / "straight", "blocks")
@@ -240,7 +252,6 @@ def test_training_only_the_placing_module_leaves_the_rest_as_it_was_and_resumes(
     """`modules=["place"]`: the backbone and the reaching module keep their weights bit for bit, the
     placing module's training loss falls, and a run killed after epoch 1 ends as a straight run."""
     import skills.policy.occp.train as policy_train
-    from safetensors.torch import load_file
     from skills.policy.occp.checkpoint import load_policy
     from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
     from skills.policy.occp.model import PolicyNet
@@ -278,8 +289,7 @@ def test_training_only_the_placing_module_leaves_the_rest_as_it_was_and_resumes(
     policy_train.train(steps, steps.boxes, start.config, cfg, tmp_path / "resumed", {"env": "blocks"},
                        progress=False, start=start)
     assert epochs_run == [2, 3, 4, 5, 6]
-    a = load_file(str(tmp_path / "resumed" / ".train-state" / "state.safetensors"))
-    b = load_file(str(tmp_path / "straight" / ".train-state" / "state.safetensors"))
+    a, b = training_states(tmp_path / "resumed", tmp_path / "straight")
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
 
 
@@ -954,21 +964,10 @@ def test_training_with_the_auxiliary_losses_resumes_where_it_stopped_and_ships_t
     model_cfg = PolicyConfig(variant="mosaic-p", **TINY_POLICY)
     cfg = PolicyTrainConfig(epochs=2, demos_per_batch=2, steps_per_demo=3, warmup_steps=2, val_fraction=0.25,
                             seed=1, inverse_weight=1.0, contrastive_weight=1.0)
-    real_save = policy_train.save_training_state
-
-    def save_then_die(*args):
-        real_save(*args)
-        raise KeyboardInterrupt
-
-    monkeypatch.setattr(policy_train, "save_training_state", save_then_die)
-    with pytest.raises(KeyboardInterrupt):
-        policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "resumed", {"env": "blocks"}, progress=False)
-    monkeypatch.setattr(policy_train, "save_training_state", real_save)
-    policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "resumed", {"env": "blocks"}, progress=False)
-    summary = policy_train.train(steps, steps.boxes, model_cfg, cfg, tmp_path / "straight", {"env": "blocks"},
-                                 progress=False)
-    a = load_file(str(tmp_path / "resumed" / ".train-state" / "state.safetensors"))
-    b = load_file(str(tmp_path / "straight" / ".train-state" / "state.safetensors"))
+    train = lambda out: policy_train.train(steps, steps.boxes, model_cfg, cfg, out, {"env": "blocks"}, progress=False)
+    train_killed_then_resumed(monkeypatch, train, tmp_path / "resumed")
+    summary = train(tmp_path / "straight")
+    a, b = training_states(tmp_path / "resumed", tmp_path / "straight")
     assert a.keys() == b.keys() and all(torch.equal(a[k], b[k]) for k in a)
     assert any(k.startswith("model.aux.target_backbone.") for k in a)
     shipped = load_file(str(tmp_path / "straight" / "model.safetensors"))
