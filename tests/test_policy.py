@@ -923,6 +923,24 @@ def test_successor_pairs_are_the_next_policy_step_in_the_same_window_and_positiv
     assert mask.tolist() == [[False, False, True], [False, True, False], [False, False, False]]
 
 
+def test_the_strong_view_shifts_each_image_by_at_most_a_sixteenth_and_jitters_each_on_its_own(monkeypatch):
+    from skills.policy.occp import auxiliary
+
+    dot = torch.zeros(64, 3, 32, 32)
+    dot[:, :, 16, 16] = 1.0
+    monkeypatch.setattr(auxiliary, "JITTER", 0.0)
+    torch.manual_seed(0)
+    lit = (auxiliary.strong_view(dot) == 1.0).nonzero().tolist()  # (image, channel, row, col)
+    assert sorted({(i, c) for i, c, _, _ in lit}) == [(i, c) for i in range(64) for c in range(3)]  # one each
+    offsets = {(i, r - 16, c - 16) for i, _, r, c in lit}
+    assert len(offsets) == 64 and all(abs(dy) <= 2 and abs(dx) <= 2 for _, dy, dx in offsets)
+    assert len({(dy, dx) for _, dy, dx in offsets}) > 10  # the shift is drawn per image
+    monkeypatch.setattr(auxiliary, "JITTER", 0.2)
+    grey = auxiliary.strong_view(torch.full((64, 3, 8, 8), 0.5))
+    assert torch.equal(grey, grey[:, :1, :1, :1].expand_as(grey))  # a shift of a flat image is flat
+    assert grey.min() >= 0.5 * 0.8 - 1e-6 and grey.max() <= 0.5 * 1.2 + 1e-6 and grey.unique().numel() > 10
+
+
 def test_the_auxiliary_losses_fall_on_a_tiny_batch_and_the_target_follows_by_ema():
     from skills.policy.occp.auxiliary import MOMENTUM, MosaicAuxiliary
     from skills.policy.occp.config import PolicyConfig

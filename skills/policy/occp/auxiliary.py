@@ -137,8 +137,11 @@ def strong_view(images: torch.Tensor) -> torch.Tensor:
     b, _, s, _ = images.shape
     pad = max(1, s // SHIFT)
     padded = F.pad(images, (pad,) * 4, mode="replicate")
-    dx, dy = torch.randint(0, 2 * pad + 1, (2, b)).tolist()
-    shifted = torch.stack([padded[i, :, y:y + s, x:x + s] for i, (x, y) in enumerate(zip(dx, dy))])
+    dx, dy = torch.randint(0, 2 * pad + 1, (2, b))
+    window = torch.arange(s)
+    rows, cols = (dy[:, None] + window)[:, None, :, None], (dx[:, None] + window)[:, None, None, :]
+    shifted = padded[torch.arange(b)[:, None, None, None], torch.arange(images.shape[1])[None, :, None, None],
+                     rows, cols]
     factor = lambda: 1 + JITTER * (2 * torch.rand(b, 1, 1, 1) - 1)
     mean = shifted.mean((1, 2, 3), keepdim=True)
     return ((shifted - mean) * factor() + mean * factor()).clamp(0, 1)

@@ -104,3 +104,8 @@ class PolicyTrainConfig:
     demos_per_sample: int = 2  # with `modules`: demonstrations each sample's control embedding is made with
     inverse_weight: float = 0.0  # MOSAIC's inverse-dynamics loss (skills.policy.occp.auxiliary); MOSAIC: 1
     contrastive_weight: float = 0.0  # MOSAIC's temporal contrastive loss; MOSAIC: 1
+
+    @property
+    def auxiliary(self) -> bool:
+        """Whether either auxiliary loss is on (whole-network training, window batches)."""
+        return bool(self.inverse_weight or self.contrastive_weight)

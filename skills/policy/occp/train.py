@@ -48,7 +48,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
     if cfg.modules and start is None and set(cfg.modules) != set(model_cfg.modules):
         raise ValueError(f"fresh control modules on a frozen backbone: train all of {list(model_cfg.modules)}, "
                          f"not {cfg.modules}")
-    if cfg.modules and (cfg.inverse_weight or cfg.contrastive_weight):
+    if cfg.modules and cfg.auxiliary:
         raise ValueError("the auxiliary losses train the backbone: they do not go with training only some modules")
     out = Path(out_dir)
     torch.manual_seed(cfg.seed)
@@ -62,8 +62,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
         model.standardise_inputs(torch.from_numpy(np.nan_to_num(boxes[train_idx], nan=0.0)),
                                  torch.from_numpy(steps.proprio[train_idx]), keep_outputs=start is not None)
     info = {"epoch": 0, "best_val": float("inf"), "history": [], "train_seconds": 0.0}
-    aux = MosaicAuxiliary(model, cfg.inverse_weight, cfg.contrastive_weight) \
-        if cfg.inverse_weight or cfg.contrastive_weight else None
+    aux = MosaicAuxiliary(model, cfg.inverse_weight, cfg.contrastive_weight) if cfg.auxiliary else None
     state = model if aux is None else torch.nn.ModuleDict({"policy": model, "aux": aux})  # what resuming restores
     feed = (EmbeddingFeed(model, steps, boxes, cfg, train_idx, val_idx, progress) if cfg.modules
             else FrameFeed(model, steps, boxes, cfg, train_idx, val_idx, aux))
