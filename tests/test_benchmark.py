@@ -213,6 +213,12 @@ def test_report_compares_on_the_problems_one_configuration_solved_and_warns_of_u
         write_report(tmp_path, solved_by_config="a").read_text()
     with pytest.raises(UnknownConfiguration, match="no runs of configuration 'd'"):
         write_report(tmp_path, solved_by_config="d")
+    ood = tmp_path / "ood"  # sizes outside 5-10 only: no in-distribution section, and it says so
+    ood.mkdir()
+    (ood / "runs.jsonl").write_text(json.dumps(run_line("bw-12-00", 12, "a", True, 30, 90, 4.0)) + "\n")
+    text = write_report(ood).read_text()
+    assert "sizes 12 (none in the in-distribution range 5-10)." in text and "in-distribution: 5-10" not in text
+    assert "## Out-of-distribution: " in text and "## In-distribution" not in text
 
 
 def test_plan_and_execute_scenes_are_fixed_by_seed_and_index_and_the_table_counts_them():

@@ -254,12 +254,9 @@ def test_untyped_objects_against_a_typed_domain_warn(capsys):
                    "no object has the type(s) block its parameters take\n")
 
 
-def test_deeply_nested_formula_is_one_line(capsys, tmp_path):
-    goal = "(on a b)"
-    for _ in range(3000):
-        goal = f"(not {goal})"
-    deep = tmp_path / "deep.pddl"
-    deep.write_text((BAD / "problem.pddl").read_text().replace("(:goal (and (on a b) (on b c)))", f"(:goal {goal})"))
+def test_deeply_nested_formula_is_one_line(capsys):
+    deep = BAD / "goal-nested-too-deeply.pddl"  # the goal: 3,000 nested (not ...)
+    assert deep.read_text().count("(not ") == 3000
     code, _, err = run(capsys, "plan", BLOCKS_DOMAIN, deep)
     assert code == exitcodes.BAD_INPUT and err == f"tamp plan: error: {deep}: a formula is nested too deeply\n"
 
@@ -268,6 +265,9 @@ def test_readme_exit_code_table_is_the_one_in_exitcodes():
     readme = (Path(__file__).parent.parent / "README.md").read_text()
     assert exitcodes.markdown_table() in readme
     assert all(f"{code:>4}  " in exitcodes.help_text() for code in exitcodes.MEANING)
+    from tamp.cli import build_parser
+
+    assert exitcodes.help_text() in build_parser().format_help()  # what `tamp --help` prints
 
 
 @pytest.mark.parametrize("argv, message", [

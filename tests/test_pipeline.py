@@ -47,10 +47,9 @@ def test_a_problem_without_colour_cubes_is_no_scene(capsys, tmp_path):
     assert err.count("\n") == 1 and "named by colour" in err
 
 
-def test_a_goal_cube_missing_from_the_scene_is_bad_input(capsys, tmp_path):
-    problem = tmp_path / "s.pddl"
-    text = Path(DEFAULT_SCENE_PROBLEM).read_text()
-    problem.write_text(text.replace("yellow - block", "yellow magenta - block").replace("(:goal (and", "(:goal (and (on magenta red)"))
+def test_a_goal_cube_missing_from_the_scene_is_bad_input(capsys):
+    problem = Path(__file__).parent / "data" / "bad" / "scene-goal-cube-not-in-scene.pddl"  # the default scene's,
+    # a fifth cube magenta declared and named in the goal
     assert main(["plan-and-execute", "--plan-only", "--problem", str(problem)]) == BAD_INPUT
     err = capsys.readouterr().err
     assert err == (f"tamp plan-and-execute: error: {problem}: the goal fact (on magenta red) names magenta, "

@@ -191,3 +191,14 @@ def test_a_scene_the_simulator_aborts_while_settling_is_drawn_again_as_the_seeds
     finally:
         plain.close()
         flaky.close()
+
+
+def test_the_scripted_expert_builds_a_tower_of_six_that_stands():
+    from benchmarks.scripted_expert.tower_heights import one_episode
+    from domains.blocksworld.tabletop import COLOURS
+
+    env = make_env("blocks", robot="ur5e", cubes=list(COLOURS), seed=0)
+    try:
+        assert one_episode(env, 6, random.Random(0)) == {"success": True, "standing": True}
+    finally:
+        env.close()
