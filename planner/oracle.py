@@ -37,6 +37,7 @@ class FDRun:
     expanded: int | None = None
     evaluated: int | None = None
     generated: int | None = None
+    expanded_until_last_jump: int | None = None
     search_time: float | None = None
     total_time: float | None = None
     initial_h: int | None = None
@@ -51,6 +52,7 @@ _NUM = {
     "expanded": (r"\] Expanded (\d+) state\(s\)\.", int),
     "evaluated": (r"\] Evaluated (\d+) state\(s\)\.", int),
     "generated": (r"\] Generated (\d+) state\(s\)\.", int),
+    "expanded_until_last_jump": (r"\] Expanded until last jump: (\d+) state\(s\)\.", int),
     "search_time": (r"\] Search time: ([\d.]+)s", float),
     "total_time": (r"\] Total time: ([\d.]+)s", float),
     "plan_cost": (r"\] Plan cost: (\d+)", int),

@@ -34,6 +34,11 @@ class SearchResult:
     evaluated: int = 0
     generated: int = 0
     dead_ends: int = 0
+    # A* only, as Fast Downward counts them: the counts when the first node of the last f-layer was popped
+    expanded_until_last_jump: int = 0
+    reopened_until_last_jump: int = 0
+    evaluated_until_last_jump: int = 0
+    generated_until_last_jump: int = 0
     search_time: float = 0.0
     total_time: float = 0.0
     initial_h: float | None = None
@@ -68,6 +73,8 @@ class SearchResult:
         lines += [f"Expanded {self.expanded} state(s).", f"Reopened {self.reopened} state(s).",
                   f"Evaluated {self.evaluated} state(s).", f"Evaluations: {self.evaluated}",
                   f"Generated {self.generated} state(s).", f"Dead ends: {self.dead_ends} state(s).",
+                  *(f"{name.capitalize()} until last jump: {getattr(self, name + '_until_last_jump')} state(s)."
+                    for name in ("expanded", "reopened", "evaluated", "generated") if self.algorithm == "astar"),
                   f"Search time: {self.search_time:.6f}s", f"Total time: {self.total_time:.6f}s"]
         return lines
 
@@ -131,13 +138,17 @@ def search(task: Task, evaluator, algorithm: str = "astar", weight: float = 1.0,
     if math.isinf(h[0]):
         res.dead_ends = 1
         return finish("unsolvable")
-    counter = 0
+    counter, f_layer = 0, -math.inf
     open_list = [(w * h[0] if not greedy else h[0], h[0], counter, 0, 0)]
     try:
         while open_list:
-            _, _, _, sid, g_pushed = heapq.heappop(open_list)
+            f, _, _, sid, g_pushed = heapq.heappop(open_list)
             if g_pushed != g[sid] or closed[sid]:
                 continue
+            if algorithm == "astar" and f > f_layer:
+                f_layer = f
+                res.expanded_until_last_jump, res.reopened_until_last_jump = res.expanded, res.reopened
+                res.evaluated_until_last_jump, res.generated_until_last_jump = res.evaluated, res.generated
             if time.perf_counter() > deadline:
                 return finish("timeout")
             if memory_limit_mb and res.expanded % MEMORY_CHECK_EVERY == 0 and _rss_mb() > memory_limit_mb:

@@ -13,6 +13,7 @@ def test_parses_a_solved_log():
     run = parse_fd_log(log("bw-05-00.astar-lmcut"))
     assert run.solved and run.status == "solved" and run.plan_length == 10
     assert (run.expanded, run.evaluated, run.generated, run.initial_h) == (22, 43, 62, 7)
+    assert run.expanded_until_last_jump == 10
     assert run.plan[0] == "(unstack b5 b1)" and run.search_time == 0.000723
 
 

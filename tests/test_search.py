@@ -177,12 +177,14 @@ def test_statistics_count_as_fast_downward(problem):
     r, jumps, last = f_layers(task, "hmax")
     log = (reference() / "scorpion" / "logs" / f"{problem}.astar-hmax.log").read_text()
     assert (jumps, last) == fd_f_layers(log)
+    assert (r.expanded_until_last_jump, r.evaluated_until_last_jump, r.generated_until_last_jump) == last
     assert r.solved and r.reopened == 0 and r.dead_ends == 0
     assert r.evaluated <= r.generated + 1 and r.expanded <= r.evaluated
     lines = r.fd_lines()
     assert lines[:3] == ["Solution found!", f"Plan length: {r.plan_length} step(s).", f"Plan cost: {r.plan_cost}"]
     for stat in ("Expanded", "Evaluated", "Generated"):
         assert f"{stat} {getattr(r, stat.lower())} state(s)." in lines
+        assert f"{stat} until last jump: {getattr(r, stat.lower() + '_until_last_jump')} state(s)." in lines
     if problem == "bw-05-00":
         assert r.plan_length == 10 and f_layers(task, "blind")[1:] == FD_BLIND_BW_05_00
 

@@ -77,14 +77,14 @@ def ours(domain: Path, problem: Path, time_limit: float, commit: str) -> dict:
         return {"status": "timeout", "commit": commit}
     except json.JSONDecodeError:
         return {"status": "error", "error": (done.stderr.strip().splitlines() or ["?"])[-1][:200], "commit": commit}
-    return {**{k: r.get(k) for k in ("status", "plan_cost", "initial_h", "expanded", "total_time")},
-            "commit": commit}
+    return {**{k: r.get(k) for k in ("status", "plan_cost", "initial_h", "expanded", "expanded_until_last_jump",
+                                     "total_time")}, "commit": commit}
 
 
 def fast_downward(domain: Path, problem: Path, time_limit: float) -> dict:
     r = run_fast_downward(domain, problem, "astar-lmcut", time_limit=time_limit)
     return {"status": r.status, "plan_cost": r.plan_cost, "initial_h": r.initial_h, "expanded": r.expanded,
-            "total_time": r.total_time}
+            "expanded_until_last_jump": r.expanded_until_last_jump, "total_time": r.total_time}
 
 
 def cell(r: dict, key: str) -> str:
