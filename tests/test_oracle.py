@@ -68,3 +68,24 @@ def test_bundled_fast_downward_is_optimal(optimal):
     assert run.status == "solved" and run.plan_length == optimal["bw-07-03"]
     lama = run_fast_downward(dom, prob, "lama-first", time_limit=60)
     assert lama.solved and lama.plan_length >= optimal["bw-07-03"]
+
+
+def test_fast_downwards_translation_reads_as_our_task_and_plans_as_fast_downward_does(optimal):
+    """benchmarks/ipc/sas_task.py: Fast Downward's output.sas as our Task. A* + LM-cut on it finds
+    the optimal plan (valid on our own grounding) with Fast Downward's expansion count."""
+    from benchmarks.ipc.sas_task import sas_task, translate
+    from planner import load_task
+    from planner.heuristics import make_heuristic
+    from planner.search import search
+    from planner.validate import validate
+
+    dom, prob = ref_problem("bw-07-03")
+    task = sas_task(translate(dom, prob))
+    ours = load_task(dom, prob).op_names  # the translator drops (stack b b) and (unstack b b): their
+    # preconditions are mutex by its invariants (holding b / clear b; on b b never holds); we keep them
+    args = lambda o: o.strip("()").split()[1:]
+    assert set(task.op_names) == {o for o in ours if len(set(args(o))) == len(args(o))}
+    r = search(task, make_heuristic("lmcut", task), "astar")
+    assert r.solved and r.plan_cost == optimal["bw-07-03"]
+    assert validate(load_task(dom, prob), r.plan).valid
+    assert r.expanded == run_fast_downward(dom, prob, "astar-lmcut", time_limit=60).expanded

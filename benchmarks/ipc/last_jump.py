@@ -5,8 +5,10 @@ A* expands every state of f below the optimal cost C* whatever its tie-breaking,
 states of f = C* until it pops a goal, which depends on the order ties are met in. Fast Downward
 counts the first part as "Expanded until last jump" (our `tamp plan` prints the same count). So
 where the two counts until the last jump agree and the totals do not, the gap is the order inside
-the last layer; where they differ, the LM-cut values of the states met before differ (LM-cut's own
-tie-breaking picks other cuts on them).
+the last layer; where they differ, the LM-cut values of the states met before differ. To tell
+whether the representation makes them differ, our A* + LM-cut also runs on Fast Downward's own
+translation of the problem (`sas_task.py`: its multi-valued variables as facts, after its
+relevance analysis and simplification).
 
 The problems: those of OUT/runs.jsonl (`run.py`) that both planners solved at the same initial h
 with expansions more than 10% apart. Both planners run again on each, as `run.py` runs them; the
@@ -25,6 +27,10 @@ if __package__ in (None, ""):  # run as a script: make `benchmarks` importable
     sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from benchmarks.ipc.run import fast_downward, head_commit, ours, problem_pairs, problem_set_parser, recorded  # noqa: E402
+from benchmarks.ipc.sas_task import sas_task, translate  # noqa: E402
+from planner import load_task  # noqa: E402
+from planner.heuristics import make_heuristic  # noqa: E402
+from planner.search import search  # noqa: E402
 
 GAP = 0.1  # expansions more than this fraction of Fast Downward's apart
 
@@ -36,6 +42,15 @@ def gap_problems(runs: dict) -> list[tuple[str, str]]:
         return (fd["status"] == us["status"] == "solved" and fd["initial_h"] == us["initial_h"]
                 and abs(us["expanded"] - fd["expanded"]) > GAP * fd["expanded"])
     return sorted(key for key, r in runs.items() if apart(r))
+
+
+def ours_on_translation(domain: Path, problem: Path, time_limit: float) -> dict:
+    """Our A* + LM-cut on Fast Downward's translation; the operator counts of both tasks."""
+    task = sas_task(translate(domain, problem))
+    r = search(task, make_heuristic("lmcut", task), "astar", time_limit=time_limit)
+    return {"status": r.status, "plan_cost": r.plan_cost, "expanded": r.expanded,
+            "expanded_until_last_jump": r.expanded_until_last_jump, "operators": task.n_ops,
+            "our_operators": load_task(domain, problem).n_ops}
 
 
 def where(fd: dict, us: dict) -> str:
@@ -52,17 +67,22 @@ def write_table(rows: list[dict], out: Path, command: str) -> None:
              "The problems of runs.jsonl both planners solved at one initial h with expansions more than "
              f"{GAP:.0%} apart. \"until jump\": expanded before the first state of the last f-layer was popped; "
              "\"in layer\": the rest.", "",
-             "| domain | problem | h0 | cost | FD until jump | FD in layer | our until jump | our in layer | gap |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "| domain | problem | h0 | cost | FD until jump | FD in layer | our until jump | our in layer | gap | "
+             "ours on FD's translation: until jump | in layer | operators: ours, FD's |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         fd, us = r["fd"], r["ours"]
         if "solved" != fd["status"] or "solved" != us["status"]:
             lines.append(f"| {r['domain']} | {r['problem']} | - | - | {fd['status']} | | {us['status']} | | - |")
             continue
+        sas = r["ours_on_translation"]
         cells = [fd["expanded_until_last_jump"], fd["expanded"] - fd["expanded_until_last_jump"],
-                 us["expanded_until_last_jump"], us["expanded"] - us["expanded_until_last_jump"]]
+                 us["expanded_until_last_jump"], us["expanded"] - us["expanded_until_last_jump"], where(fd, us),
+                 *((sas["expanded_until_last_jump"], sas["expanded"] - sas["expanded_until_last_jump"])
+                   if sas["status"] == "solved" else (sas["status"], "")),
+                 f"{sas['our_operators']}, {sas['operators']}"]
         lines.append(f"| {r['domain']} | {r['problem']} | {fd['initial_h']} | {fd['plan_cost']} | "
-                     + " | ".join(map(str, cells)) + f" | {where(fd, us)} |")
+                     + " | ".join(map(str, cells)) + " |")
     (out / "last-jump.md").write_text("\n".join(lines) + "\n")
 
 
@@ -78,7 +98,8 @@ def main() -> None:
             if (domain, prob_file.stem) in wanted:
                 rows.append({"domain": domain, "problem": prob_file.stem, "time_limit": opts.time_limit,
                              "fd": fast_downward(dom_file, prob_file, opts.time_limit),
-                             "ours": ours(dom_file, prob_file, opts.time_limit, head)})
+                             "ours": ours(dom_file, prob_file, opts.time_limit, head),
+                             "ours_on_translation": ours_on_translation(dom_file, prob_file, opts.time_limit)})
                 print(json.dumps(rows[-1]), flush=True)
     (opts.out / "last-jump.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     write_table(rows, opts.out, f"python benchmarks/ipc/last_jump.py --benchmarks {opts.benchmarks}")
