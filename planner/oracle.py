@@ -122,3 +122,15 @@ def run_fast_downward(domain: str | Path, problem: str | Path, config: str = "as
         if run.status == "unknown":
             run.status = {11: "unsolvable", 12: "unsolvable", 22: "memory", 23: "timeout"}.get(out.returncode, "unknown")
     return run
+
+
+def translate(domain: Path, problem: Path) -> str:
+    """The text of Fast Downward's output.sas for the problem (its translator alone)."""
+    with tempfile.TemporaryDirectory(prefix="fd-sas-") as tmp:
+        done = subprocess.run([sys.executable, str(fast_downward_script()), "--translate",
+                               str(Path(domain).resolve()), str(Path(problem).resolve())],
+                              cwd=tmp, capture_output=True, text=True)
+        out = Path(tmp) / "output.sas"
+        if done.returncode != 0 or not out.exists():
+            raise RuntimeError(f"{problem}: Fast Downward's translator failed (exit {done.returncode})")
+        return out.read_text()

@@ -34,11 +34,12 @@ class SearchResult:
     evaluated: int = 0
     generated: int = 0
     dead_ends: int = 0
-    # A* only, as Fast Downward counts them: the counts when the first node of the last f-layer was popped
-    expanded_until_last_jump: int = 0
-    reopened_until_last_jump: int = 0
-    evaluated_until_last_jump: int = 0
-    generated_until_last_jump: int = 0
+    # A* only, as Fast Downward counts them: the counts when the first node of the last f-layer was
+    # popped for expansion (None for the other searches and where nothing was expanded)
+    expanded_until_last_jump: int | None = None
+    reopened_until_last_jump: int | None = None
+    evaluated_until_last_jump: int | None = None
+    generated_until_last_jump: int | None = None
     search_time: float = 0.0
     total_time: float = 0.0
     initial_h: float | None = None
@@ -74,7 +75,8 @@ class SearchResult:
                   f"Evaluated {self.evaluated} state(s).", f"Evaluations: {self.evaluated}",
                   f"Generated {self.generated} state(s).", f"Dead ends: {self.dead_ends} state(s).",
                   *(f"{name.capitalize()} until last jump: {getattr(self, name + '_until_last_jump')} state(s)."
-                    for name in ("expanded", "reopened", "evaluated", "generated") if self.algorithm == "astar"),
+                    for name in ("expanded", "reopened", "evaluated", "generated")
+                    if self.expanded_until_last_jump is not None),
                   f"Search time: {self.search_time:.6f}s", f"Total time: {self.total_time:.6f}s"]
         return lines
 
@@ -145,14 +147,14 @@ def search(task: Task, evaluator, algorithm: str = "astar", weight: float = 1.0,
             f, _, _, sid, g_pushed = heapq.heappop(open_list)
             if g_pushed != g[sid] or closed[sid]:
                 continue
-            if algorithm == "astar" and f > f_layer:
-                f_layer = f
-                res.expanded_until_last_jump, res.reopened_until_last_jump = res.expanded, res.reopened
-                res.evaluated_until_last_jump, res.generated_until_last_jump = res.evaluated, res.generated
             if time.perf_counter() > deadline:
                 return finish("timeout")
             if memory_limit_mb and res.expanded % MEMORY_CHECK_EVERY == 0 and _rss_mb() > memory_limit_mb:
                 return finish("memory")
+            if algorithm == "astar" and f > f_layer:
+                f_layer = f
+                res.expanded_until_last_jump, res.reopened_until_last_jump = res.expanded, res.reopened
+                res.evaluated_until_last_jump, res.generated_until_last_jump = res.evaluated, res.generated
             closed[sid] = True
             res.expanded += 1
             state = np.frombuffer(keys[sid], dtype=np.uint64)

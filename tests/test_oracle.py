@@ -1,6 +1,8 @@
 """The Fast Downward log parser (reference logs), the bundled Fast Downward oracle, the vendored subset."""
 import csv
 
+import pytest
+
 from conftest import VENDORED_REFERENCE, full_reference, ref_problem, reference
 from planner.oracle import parse_fd_log, run_fast_downward
 
@@ -73,8 +75,9 @@ def test_bundled_fast_downward_is_optimal(optimal):
 def test_fast_downwards_translation_reads_as_our_task_and_plans_as_fast_downward_does(optimal):
     """benchmarks/ipc/sas_task.py: Fast Downward's output.sas as our Task. A* + LM-cut on it finds
     the optimal plan (valid on our own grounding) with Fast Downward's expansion count."""
-    from benchmarks.ipc.sas_task import sas_task, translate
+    from benchmarks.ipc.sas_task import sas_task
     from planner import load_task
+    from planner.oracle import translate
     from planner.heuristics import make_heuristic
     from planner.search import search
     from planner.validate import validate
@@ -88,4 +91,38 @@ def test_fast_downwards_translation_reads_as_our_task_and_plans_as_fast_downward
     r = search(task, make_heuristic("lmcut", task), "astar")
     assert r.solved and r.plan_cost == optimal["bw-07-03"]
     assert validate(load_task(dom, prob), r.plan).valid
-    assert r.expanded == run_fast_downward(dom, prob, "astar-lmcut", time_limit=60).expanded
+    fd = run_fast_downward(dom, prob, "astar-lmcut", time_limit=60)
+    assert (r.expanded, r.expanded_until_last_jump) == (fd.expanded, fd.expanded_until_last_jump)
+
+
+# A hand-written output.sas: a two-valued and a three-valued variable, one mutex group, action costs.
+SAS = """begin_version\n3\nend_version\nbegin_metric\n1\nend_metric\n2
+begin_variable\nvar0\n-1\n2\nAtom p()\nNegatedAtom p()\nend_variable
+begin_variable\nvar1\n-1\n3\nAtom at(a)\nAtom at(b)\nAtom at(c)\nend_variable
+1\nbegin_mutex_group\n2\n1 0\n1 1\nend_mutex_group
+begin_state\n1\n0\nend_state\nbegin_goal\n2\n0 0\n1 2\nend_goal\n2
+begin_operator\nmove a c\n1\n0 1\n1\n0 1 0 2\n5\nend_operator
+begin_operator\nset p\n0\n1\n0 0 -1 0\n2\nend_operator\n0\n"""
+
+
+def test_an_output_sas_reads_as_our_task_with_its_costs_and_refuses_what_we_do_not_support():
+    from benchmarks.ipc.sas_task import sas_task
+
+    task = sas_task(SAS)
+    assert task.facts == ("(var0=Atom p())", "(var0=NegatedAtom p())", "(var1=Atom at(a))", "(var1=Atom at(b))",
+                          "(var1=Atom at(c))")
+    assert task.init.tolist() == [1, 2] and task.goal.tolist() == [0, 4] and task.cost.tolist() == [5, 2]
+    facts = lambda part, o: [task.facts[i] for i in getattr(task, f"{part}_idx")[
+        getattr(task, f"{part}_ptr")[o]:getattr(task, f"{part}_ptr")[o + 1]]]
+    assert task.op_names == ("(move a c)", "(set p)")
+    assert facts("pre", 0) == ["(var0=NegatedAtom p())", "(var1=Atom at(a))"] and facts("pre", 1) == []
+    assert facts("add", 0) == ["(var1=Atom at(c))"] and facts("add", 1) == ["(var0=Atom p())"]
+    assert facts("del", 0) == ["(var1=Atom at(a))"]  # the value the effect requires
+    assert facts("del", 1) == ["(var0=NegatedAtom p())"]  # none required: every other value
+    assert sas_task(SAS.replace("begin_metric\n1", "begin_metric\n0")).cost.tolist() == [1, 1]
+    with pytest.raises(ValueError, match="conditional effect"):
+        sas_task(SAS.replace("0 1 0 2\n5", "1 0 0 1 0 2\n5"))
+    with pytest.raises(ValueError, match="axioms"):
+        sas_task(SAS.replace("end_operator\n0\n", "end_operator\n1\n"))
+    with pytest.raises(ValueError, match="expected end_state"):
+        sas_task(SAS.replace("begin_state\n1\n0\n", "begin_state\n1\n0\n0\n"))

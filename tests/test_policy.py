@@ -930,11 +930,12 @@ def test_the_strong_view_shifts_each_image_by_at_most_a_sixteenth_and_jitters_ea
     dot[:, :, 16, 16] = 1.0
     monkeypatch.setattr(auxiliary, "JITTER", 0.0)
     torch.manual_seed(0)
+    dx, dy = torch.randint(0, 5, (2, 64)).tolist()  # the draws strong_view makes: window corners in
+    torch.manual_seed(0)  # the image padded by 32 / 16 = 2 pixels
     lit = (auxiliary.strong_view(dot) == 1.0).nonzero().tolist()  # (image, channel, row, col)
     assert sorted({(i, c) for i, c, _, _ in lit}) == [(i, c) for i in range(64) for c in range(3)]  # one each
-    offsets = {(i, r - 16, c - 16) for i, _, r, c in lit}
-    assert len(offsets) == 64 and all(abs(dy) <= 2 and abs(dx) <= 2 for _, dy, dx in offsets)
-    assert len({(dy, dx) for _, dy, dx in offsets}) > 10  # the shift is drawn per image
+    assert {(i, r, c) for i, _, r, c in lit} == {(i, 18 - dy[i], 18 - dx[i]) for i in range(64)}
+    assert len(set(zip(dx, dy))) > 10  # the shift is drawn per image
     monkeypatch.setattr(auxiliary, "JITTER", 0.2)
     grey = auxiliary.strong_view(torch.full((64, 3, 8, 8), 0.5))
     assert torch.equal(grey, grey[:, :1, :1, :1].expand_as(grey))  # a shift of a flat image is flat

@@ -78,6 +78,9 @@ def check_satisficing(optimal, algorithm, heuristic, problems):
         task = ref_task(problem)
         r = solve(task, heuristic, algorithm, time_limit=60)
         assert r.solved and validate(task, r.plan).valid, (problem, r.status)
+        # f-layers are A*'s: the other searches report no "until last jump" counts, as Fast Downward's
+        assert (r.expanded_until_last_jump is None) == (algorithm != "astar"), (problem, algorithm)
+        assert any("until last jump" in line for line in r.fd_lines()) == (algorithm == "astar")
         assert r.plan_length >= optimal.get(problem, 0)
 
 

@@ -193,7 +193,8 @@ def test_a_scene_the_simulator_aborts_while_settling_is_drawn_again_as_the_seeds
         flaky.close()
 
 
-def test_the_scripted_expert_builds_a_tower_of_six_that_stands():
+def test_the_scripted_expert_puts_a_sixth_cube_on_a_tower_of_five_and_the_tower_stands():
+    """benchmarks/scripted_expert/tower_heights.py's episode at height 6 (its tower of five set up)."""
     from benchmarks.scripted_expert.tower_heights import one_episode
     from domains.blocksworld.tabletop import COLOURS
 

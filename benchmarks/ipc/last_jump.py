@@ -1,11 +1,13 @@
 """Where our A* + LM-cut and Fast Downward's expand different numbers of states from the same
 initial value: below the last f-layer, or inside it.
 
-A* expands every state of f below the optimal cost C* whatever its tie-breaking, and then the
-states of f = C* until it pops a goal, which depends on the order ties are met in. Fast Downward
-counts the first part as "Expanded until last jump" (our `tamp plan` prints the same count). So
-where the two counts until the last jump agree and the totals do not, the gap is the order inside
-the last layer; where they differ, the LM-cut values of the states met before differ. To tell
+With a consistent heuristic A* expands every state of f below the optimal cost C* whatever its
+tie-breaking, and then states of f = C* until it pops a goal, which depends on the order ties are
+met in. Fast Downward counts the first part as "Expanded until last jump" (our `tamp plan` prints
+the same count). LM-cut is admissible, not consistent, so reopening can make the first part
+depend on the order too, but mostly where the two counts until the last jump agree and the
+totals do not, the gap is the order inside the last layer, and where they differ, the LM-cut
+values of the states met before differ. To tell
 whether the representation makes them differ, our A* + LM-cut also runs on Fast Downward's own
 translation of the problem (`sas_task.py`: its multi-valued variables as facts, after its
 relevance analysis and simplification).
@@ -27,9 +29,10 @@ if __package__ in (None, ""):  # run as a script: make `benchmarks` importable
     sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
 from benchmarks.ipc.run import fast_downward, head_commit, ours, problem_pairs, problem_set_parser, recorded  # noqa: E402
-from benchmarks.ipc.sas_task import sas_task, translate  # noqa: E402
+from benchmarks.ipc.sas_task import sas_task  # noqa: E402
 from planner import load_task  # noqa: E402
 from planner.heuristics import make_heuristic  # noqa: E402
+from planner.oracle import translate  # noqa: E402
 from planner.search import search  # noqa: E402
 
 GAP = 0.1  # expansions more than this fraction of Fast Downward's apart
@@ -45,8 +48,12 @@ def gap_problems(runs: dict) -> list[tuple[str, str]]:
 
 
 def ours_on_translation(domain: Path, problem: Path, time_limit: float) -> dict:
-    """Our A* + LM-cut on Fast Downward's translation; the operator counts of both tasks."""
-    task = sas_task(translate(domain, problem))
+    """Our A* + LM-cut on Fast Downward's translation; the operator counts of both tasks. A
+    translation we cannot read (or a failed translator) is a status "error: ..."."""
+    try:
+        task = sas_task(translate(domain, problem))
+    except (RuntimeError, ValueError) as e:
+        return {"status": f"error: {e}"}
     r = search(task, make_heuristic("lmcut", task), "astar", time_limit=time_limit)
     return {"status": r.status, "plan_cost": r.plan_cost, "expanded": r.expanded,
             "expanded_until_last_jump": r.expanded_until_last_jump, "operators": task.n_ops,
@@ -73,14 +80,15 @@ def write_table(rows: list[dict], out: Path, command: str) -> None:
     for r in rows:
         fd, us = r["fd"], r["ours"]
         if "solved" != fd["status"] or "solved" != us["status"]:
-            lines.append(f"| {r['domain']} | {r['problem']} | - | - | {fd['status']} | | {us['status']} | | - |")
+            lines.append(f"| {r['domain']} | {r['problem']} | - | - | {fd['status']} | | {us['status']} | | - "
+                         f"| {r['ours_on_translation']['status']} | | |")
             continue
         sas = r["ours_on_translation"]
         cells = [fd["expanded_until_last_jump"], fd["expanded"] - fd["expanded_until_last_jump"],
                  us["expanded_until_last_jump"], us["expanded"] - us["expanded_until_last_jump"], where(fd, us),
-                 *((sas["expanded_until_last_jump"], sas["expanded"] - sas["expanded_until_last_jump"])
-                   if sas["status"] == "solved" else (sas["status"], "")),
-                 f"{sas['our_operators']}, {sas['operators']}"]
+                 *((sas["expanded_until_last_jump"], sas["expanded"] - sas["expanded_until_last_jump"],
+                    f"{sas['our_operators']}, {sas['operators']}") if sas["status"] == "solved"
+                   else (sas["status"], "", ""))]
         lines.append(f"| {r['domain']} | {r['problem']} | {fd['initial_h']} | {fd['plan_cost']} | "
                      + " | ".join(map(str, cells)) + " |")
     (out / "last-jump.md").write_text("\n".join(lines) + "\n")

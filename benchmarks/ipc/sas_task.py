@@ -1,6 +1,7 @@
 """Fast Downward's own translation of a problem as one of our STRIPS tasks, to run our search and
 heuristics on the representation Fast Downward plans over (its translator's multi-valued
-variables, after its relevance analysis and simplification).
+variables, after its relevance analysis and simplification; `planner.oracle.translate` makes the
+text).
 
 Each value of each variable becomes a fact `(varN=value name)`. An operator's prevail conditions
 and the values its effects require are its preconditions; an effect adds the new value and
@@ -9,25 +10,7 @@ Conditional effects and axioms are refused (outside our fragment, as in our own 
 """
 from __future__ import annotations
 
-import subprocess
-import sys
-import tempfile
-from pathlib import Path
-
-from planner.oracle import fast_downward_script
 from planner.task import Task
-
-
-def translate(domain: Path, problem: Path) -> str:
-    """The text of Fast Downward's output.sas for the problem (its translator alone)."""
-    with tempfile.TemporaryDirectory(prefix="fd-sas-") as tmp:
-        done = subprocess.run([sys.executable, str(fast_downward_script()), "--translate",
-                               str(Path(domain).resolve()), str(Path(problem).resolve())],
-                              cwd=tmp, capture_output=True, text=True)
-        out = Path(tmp) / "output.sas"
-        if done.returncode != 0 or not out.exists():
-            raise RuntimeError(f"{problem}: Fast Downward's translator failed (exit {done.returncode})")
-        return out.read_text()
 
 
 def sas_task(text: str, name: str = "sas") -> Task:
