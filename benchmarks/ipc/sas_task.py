@@ -43,7 +43,7 @@ def sas_task(text: str, name: str = "sas") -> Task:
     init = [domains[var][int(next(lines))] for var in range(len(domains))]
     _expect(lines, "end_state")
     section("goal")
-    goal = [domains[v][x] for v, x in (map(int, next(lines).split()) for _ in range(int(next(lines))))]
+    goal = _facts(lines, domains)
     _expect(lines, "end_goal")
     operators = [_operator(lines, domains, use_costs) for _ in range(int(next(lines)))]
     if int(next(lines)):
@@ -54,10 +54,11 @@ def sas_task(text: str, name: str = "sas") -> Task:
 def _operator(lines, domains: list[list[int]], use_costs: bool) -> tuple:
     _expect(lines, "begin_operator")
     op_name = f"({next(lines)})"
-    pre = [domains[v][x] for v, x in (map(int, next(lines).split()) for _ in range(int(next(lines))))]
+    pre = _facts(lines, domains)  # the prevail conditions
     add, delete = [], []
     for _ in range(int(next(lines))):
-        conditions, var, required, new = (lambda f: (f[0], *f[-3:]))(list(map(int, next(lines).split())))
+        fields = [int(x) for x in next(lines).split()]  # conditions, [var value] each, var, required, new
+        conditions, (var, required, new) = fields[0], fields[-3:]
         if conditions:
             raise ValueError(f"output.sas: operator {op_name} has a conditional effect")
         add.append(domains[var][new])
@@ -69,6 +70,12 @@ def _operator(lines, domains: list[list[int]], use_costs: bool) -> tuple:
     cost = int(next(lines))
     _expect(lines, "end_operator")
     return op_name, pre, add, delete, cost if use_costs else 1
+
+
+def _facts(lines, domains: list[list[int]]) -> list[int]:
+    """A count line, then that many "var value" lines, as our fact indices."""
+    pairs = [next(lines).split() for _ in range(int(next(lines)))]
+    return [domains[int(var)][int(value)] for var, value in pairs]
 
 
 def _expect(lines, word: str) -> None:
