@@ -28,9 +28,9 @@ from pathlib import Path
 if __package__ in (None, ""):  # run as a script: make `benchmarks` importable
     sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from benchmarks.ipc.run import fast_downward, head_commit, ours, problem_pairs, problem_set_parser, recorded  # noqa: E402
+from benchmarks.ipc.run import (  # noqa: E402
+    fast_downward, head_commit, ours, problem_pairs, problem_set_parser, recorded, require_checkout)
 from benchmarks.ipc.sas_task import sas_task  # noqa: E402
-from planner import load_task  # noqa: E402
 from planner.heuristics import make_heuristic  # noqa: E402
 from planner.oracle import translate  # noqa: E402
 from planner.search import search  # noqa: E402
@@ -48,7 +48,7 @@ def gap_problems(runs: dict) -> list[tuple[str, str]]:
 
 
 def ours_on_translation(domain: Path, problem: Path, time_limit: float) -> dict:
-    """Our A* + LM-cut on Fast Downward's translation; the operator counts of both tasks. A
+    """Our A* + LM-cut on Fast Downward's translation and its operator count. A
     translation we cannot read (or a failed translator) is a status "error: ..."."""
     try:
         task = sas_task(translate(domain, problem))
@@ -56,8 +56,7 @@ def ours_on_translation(domain: Path, problem: Path, time_limit: float) -> dict:
         return {"status": f"error: {e}"}
     r = search(task, make_heuristic("lmcut", task), "astar", time_limit=time_limit)
     return {"status": r.status, "plan_cost": r.plan_cost, "expanded": r.expanded,
-            "expanded_until_last_jump": r.expanded_until_last_jump, "operators": task.n_ops,
-            "our_operators": load_task(domain, problem).n_ops}
+            "expanded_until_last_jump": r.expanded_until_last_jump, "operators": task.n_ops}
 
 
 def where(fd: dict, us: dict) -> str:
@@ -87,7 +86,7 @@ def write_table(rows: list[dict], out: Path, command: str) -> None:
         cells = [fd["expanded_until_last_jump"], fd["expanded"] - fd["expanded_until_last_jump"],
                  us["expanded_until_last_jump"], us["expanded"] - us["expanded_until_last_jump"], where(fd, us),
                  *((sas["expanded_until_last_jump"], sas["expanded"] - sas["expanded_until_last_jump"],
-                    f"{sas['our_operators']}, {sas['operators']}") if sas["status"] == "solved"
+                    f"{us['operators']}, {sas['operators']}") if sas["status"] == "solved"
                    else (sas["status"], "", ""))]
         lines.append(f"| {r['domain']} | {r['problem']} | {fd['initial_h']} | {fd['plan_cost']} | "
                      + " | ".join(map(str, cells)) + " |")
@@ -97,8 +96,7 @@ def write_table(rows: list[dict], out: Path, command: str) -> None:
 def main() -> None:
     ap = problem_set_parser(__doc__, 30.0, "seconds per planner and problem")
     opts = ap.parse_args()
-    if not opts.benchmarks.is_dir():
-        ap.error(f"{opts.benchmarks}: no such folder (a checkout of aibasel/downward-benchmarks)")
+    require_checkout(ap, opts.benchmarks)
     wanted = gap_problems(recorded(opts.out / "runs.jsonl"))
     head, rows = head_commit(), []
     for domain in dict.fromkeys(d for d, _ in wanted):

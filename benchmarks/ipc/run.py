@@ -78,7 +78,8 @@ def ours(domain: Path, problem: Path, time_limit: float, commit: str) -> dict:
     except json.JSONDecodeError:
         return {"status": "error", "error": (done.stderr.strip().splitlines() or ["?"])[-1][:200], "commit": commit}
     return {**{k: r.get(k) for k in ("status", "plan_cost", "initial_h", "expanded", "expanded_until_last_jump",
-                                     "total_time")}, "commit": commit}
+                                     "total_time")}, "operators": (r.get("task") or {}).get("operators"),
+            "commit": commit}
 
 
 def fast_downward(domain: Path, problem: Path, time_limit: float) -> dict:
@@ -123,6 +124,12 @@ def problem_set_parser(description: str, time_limit: float, limit_help: str) -> 
     return ap
 
 
+def require_checkout(ap: argparse.ArgumentParser, folder: Path) -> None:
+    """A usage error (exit 2) where `folder`, the --benchmarks option, is no folder."""
+    if not folder.is_dir():
+        ap.error(f"{folder}: no such folder (a checkout of aibasel/downward-benchmarks)")
+
+
 def recorded(runs: Path) -> dict[tuple[str, str], dict]:
     """The records of a results file by (domain, problem); the newest line of a problem wins."""
     lines = runs.read_text().splitlines() if runs.exists() else []
@@ -136,8 +143,8 @@ def main() -> None:
     ap.add_argument("--table-only", action="store_true",
                     help="write the table of the runs recorded in OUT/runs.jsonl, run nothing (no checkout read)")
     opts = ap.parse_args()
-    if not opts.table_only and not opts.benchmarks.is_dir():
-        ap.error(f"{opts.benchmarks}: no such folder (a checkout of aibasel/downward-benchmarks)")
+    if not opts.table_only:
+        require_checkout(ap, opts.benchmarks)
     opts.out.mkdir(parents=True, exist_ok=True)
     runs = opts.out / "runs.jsonl"
     done = recorded(runs)

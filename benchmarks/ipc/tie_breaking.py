@@ -20,7 +20,8 @@ from pathlib import Path
 if __package__ in (None, ""):  # run as a script: make `benchmarks` importable
     sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
-from benchmarks.ipc.run import REPO, head_commit, problem_pairs, problem_set_parser, recorded  # noqa: E402
+from benchmarks.ipc.run import (  # noqa: E402
+    REPO, head_commit, problem_pairs, problem_set_parser, recorded, require_checkout)
 from planner.oracle import run_fast_downward  # noqa: E402
 
 SETTINGS = ((False, False), (True, False), (False, True), (True, True))
@@ -76,8 +77,7 @@ def write_table(rows: list[dict], out: Path, command: str) -> None:
 def main() -> None:
     ap = problem_set_parser(__doc__, 60.0, "seconds per planner, problem and setting")
     opts = ap.parse_args()
-    if not opts.benchmarks.is_dir():
-        ap.error(f"{opts.benchmarks}: no such folder (a checkout of aibasel/downward-benchmarks)")
+    require_checkout(ap, opts.benchmarks)
     opts.out.mkdir(parents=True, exist_ok=True)
     runs = opts.out / "tie-breaking.jsonl"
     done = recorded(runs)
