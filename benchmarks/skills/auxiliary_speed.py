@@ -14,7 +14,7 @@ import time
 import torch
 
 from skills.policy.occp.auxiliary import MosaicAuxiliary
-from skills.policy.occp.config import VARIANTS, PolicyConfig
+from skills.policy.occp.config import VARIANTS, PolicyConfig, PolicyTrainConfig
 from skills.policy.occp.model import PolicyNet
 
 DEMOS, STEPS = 8, 8
@@ -31,7 +31,7 @@ def batch() -> dict:
 
 def seconds_per_step(variant: str, inverse: float, contrastive: float, b: dict) -> float:
     net = PolicyNet(PolicyConfig(variant=variant))
-    aux = MosaicAuxiliary(net, inverse, contrastive) if inverse or contrastive else None
+    aux = MosaicAuxiliary.of(net, PolicyTrainConfig(inverse_weight=inverse, contrastive_weight=contrastive))
     opt = torch.optim.AdamW(list(net.parameters()) + (aux.trainable() if aux else []), lr=1e-3)
     times = []
     for _ in range(8):

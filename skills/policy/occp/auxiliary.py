@@ -62,6 +62,11 @@ class MosaicAuxiliary(nn.Module):
             self.target_backbone = copy.deepcopy(policy.backbone).requires_grad_(False)
             self.target_project = copy.deepcopy(self.project).requires_grad_(False)
 
+    @classmethod
+    def of(cls, policy, cfg) -> "MosaicAuxiliary | None":
+        """The losses `cfg` (a `PolicyTrainConfig`) weights for `policy`; None where both are off."""
+        return cls(policy, cfg.inverse_weight, cfg.contrastive_weight) if cfg.auxiliary else None
+
     def trainable(self) -> list[nn.Parameter]:
         """The parameters the optimiser updates (the target copies follow by EMA)."""
         return [p for p in self.parameters() if p.requires_grad]

@@ -62,7 +62,7 @@ def train(steps: PolicySteps, boxes: np.ndarray, model_cfg: PolicyConfig, cfg: P
         model.standardise_inputs(torch.from_numpy(np.nan_to_num(boxes[train_idx], nan=0.0)),
                                  torch.from_numpy(steps.proprio[train_idx]), keep_outputs=start is not None)
     info = {"epoch": 0, "best_val": float("inf"), "history": [], "train_seconds": 0.0}
-    aux = MosaicAuxiliary(model, cfg.inverse_weight, cfg.contrastive_weight) if cfg.auxiliary else None
+    aux = MosaicAuxiliary.of(model, cfg)
     state = model if aux is None else torch.nn.ModuleDict({"policy": model, "aux": aux})  # what resuming restores
     feed = (EmbeddingFeed(model, steps, boxes, cfg, train_idx, val_idx, progress) if cfg.modules
             else FrameFeed(model, steps, boxes, cfg, train_idx, val_idx, aux))
