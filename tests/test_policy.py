@@ -6,6 +6,7 @@ import pytest
 import torch
 
 from skills.policy import mixture
+from skills.policy.occp.config import VARIANTS
 from skills.policy.occp.feeds import batch_of
 
 
@@ -79,7 +80,7 @@ def tiny_batch(n=4, per_demo=2, seed=0):
             "actions": torch.rand(n, 7, generator=g) * 2 - 1}
 
 
-@pytest.mark.parametrize("variant", ["mosaic", "mosaic-ctod", "mosaic-cod", "mosaic-cod-p", "mosaic-ctod-gt-bb-p"])
+@pytest.mark.parametrize("variant", VARIANTS)
 def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     """(-gt-bb variants have the network of their base; only their boxes' source differs.)"""
     from skills.policy.occp.config import PolicyConfig
@@ -101,6 +102,28 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     assert tokens.shape == (1, 2 * 1, 16)  # 2 frames of (16 / 16)^2 tokens
     params = net(batch["images"][:1], tokens, batch["boxes"][:1], batch["proprio"][:1], batch["placing"][:1])
     assert params.shape == (1, 7, 3 * 3)
+
+
+def test_a_saved_policy_loads_with_the_weights_and_input_statistics_it_was_saved_with(tmp_path):
+    """save_policy / load_policy: the loaded network (its control modules' input statistics
+    included) gives bit for bit the outputs of the one in memory."""
+    from skills.policy.occp.checkpoint import load_policy, save_policy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    net = PolicyNet(PolicyConfig(variant="mosaic-cod-p", **TINY_POLICY)).eval()
+    b = tiny_batch()
+    net.standardise_inputs(b["boxes"] * 3 + 1, b["proprio"] * 2 - 1)  # statistics that are not identity
+    save_policy(net, tmp_path / "p", {"env": "pick-place"})
+    loaded, config = load_policy(tmp_path / "p", "pick-place")
+    assert config["model"] == net.config.to_dict()
+    assert net.state_dict().keys() == loaded.state_dict().keys()
+    assert all(torch.equal(v, loaded.state_dict()[k]) for k, v in net.state_dict().items())
+    tokens = net.backbone.demo_tokens(b["demos"]).repeat_interleave(2, 0)
+    args = (b["images"], tokens, b["boxes"], b["proprio"], b["placing"])
+    with torch.no_grad():
+        assert torch.equal(net(*args), loaded(*args))
 
 
 def test_the_placing_module_alone_sees_the_place_box():
@@ -195,6 +218,21 @@ def synthetic_steps(n=24, seed=0):
         variation=np.repeat(["blocks/red/green", "blocks/green/slot"] * 4, per),
         demos=rng.integers(0, 255, (4, 2, 16, 16, 3), dtype=np.uint8),
         demo_variation=np.array(["blocks/red/green", "blocks/green/slot"] * 2))
+
+
+def test_held_out_variations_are_the_whole_validation_split_and_absent_from_training():
+    """`holdout_variations` (Table 3.12's training without some variations): every sample of the
+    held-out variation is validation, none of it is trained on, and no demonstration group of
+    the training batches is of it."""
+    from skills.demo_groups import make_groups, split_episodes
+    from skills.policy.occp.config import PolicyTrainConfig
+
+    steps = synthetic_steps()
+    train_idx, val_idx = split_episodes(steps, PolicyTrainConfig(holdout_variations=["blocks/green/slot"]))
+    assert np.array_equal(val_idx, np.flatnonzero(steps.variation == "blocks/green/slot"))
+    assert np.array_equal(train_idx, np.flatnonzero(steps.variation == "blocks/red/green"))
+    groups = make_groups(steps, train_idx, 2, np.random.default_rng(0))
+    assert {steps.demo_variation[d] for d, _ in groups} == {"blocks/red/green"}
 
 
 def train_killed_then_resumed(monkeypatch, train, out):
@@ -368,6 +406,23 @@ def test_eval_skill_bad_input_is_one_line_before_any_simulation(tmp_path, capsys
     assert main(["eval-skill", *[a.replace("{tmp}", str(tmp_path)) for a in argv]]) == code
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+def test_plan_and_execute_refuses_a_pick_place_policy_before_any_simulation(tmp_path, capsys, monkeypatch):
+    """plan-and-execute runs blocks skills: `--skills occp` with a policy trained on pick-place is
+    one line and exit code 35 (a bad checkpoint), and no simulator is made."""
+    import skills.sim
+    from skills.policy.occp.checkpoint import save_policy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+    from tamp.cli import main
+
+    save_policy(PolicyNet(PolicyConfig(variant="mosaic-cod-gt-bb", **TINY_POLICY)), tmp_path / "pp-policy",
+                {"env": "pick-place"})
+    monkeypatch.setattr(skills.sim, "make_env", lambda *a, **k: pytest.fail("a simulator was made"))
+    assert main(["plan-and-execute", "--skills", "occp", "--skills-model", str(tmp_path / "pp-policy")]) == 35
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "a policy trained on 'pick-place', not 'blocks'" in err
 
 
 def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):

@@ -2,7 +2,7 @@
 
 A policy is made once per run, ``make_policy(name, context)`` (the run's
 context, as for perceptions: ``model``, ``demonstration``, ``seed``,
-``camera_size``), and drives one pick-and-place skill at a time:
+``camera_size``, ``env``), and drives one pick-and-place skill at a time:
 
 - ``policy.reset(env, command)`` starts a skill (a learned policy renders or
   embeds its demonstration here, once per skill);
@@ -30,7 +30,7 @@ def _scripted(context):
 def _learned(context):
     from skills.policy.learned import RELEASE_LIFT, LearnedPolicy
 
-    return LearnedPolicy(context.get("model"), context.get("demonstration"),
+    return LearnedPolicy(context.get("model"), context.get("demonstration"), env=context.get("env"),
                          release_lift=context.get("release_lift", RELEASE_LIFT),
                          place_box=context.get("place_box"))
 

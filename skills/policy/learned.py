@@ -44,10 +44,11 @@ class LearnedPolicy:
     name = "occp"
 
     def __init__(self, model: str | Path | None = None, demonstration=None, detector: str | Path | None = None,
-                 release_lift: float = RELEASE_LIFT, place_box: str | None = None):
+                 release_lift: float = RELEASE_LIFT, place_box: str | None = None, env: str | None = None):
+        """`env`: CheckpointError unless the checkpoint was trained on it (None: any)."""
         from skills.policy.occp.checkpoint import load_policy
 
-        self.net, self.config = load_policy(model or DEFAULT_MODEL)
+        self.net, self.config = load_policy(model or DEFAULT_MODEL, env)
         self.c = self.net.config
         self.detector = None
         if self.c.base != "mosaic" and not self.c.gt_boxes:
