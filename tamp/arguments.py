@@ -208,7 +208,8 @@ DEMONSTRATION_SEEDS = 900_000_000  # collection uses seed * 1000003 + i: far fro
 def plugin_context(args, model: Path | None = None) -> dict:
     """The context every plug-in is made with (see `perception/__init__.py`): the named
     checkpoint, a demonstration maker (the scripted Panda on a fresh random scene at each call),
-    seed, camera size and the env the run simulates (`args.env`; blocks for plan-and-execute)."""
+    seed, camera size and the env the run simulates (`args.env`; None where `args` names none: a
+    learned policy then runs whatever env it was trained on)."""
     seed, camera_size = getattr(args, "seed", 0), getattr(args, "camera_size", 128)
     made: collections.Counter = collections.Counter()
 
@@ -222,4 +223,4 @@ def plugin_context(args, model: Path | None = None) -> dict:
                            frames=frames, size=size, camera_size=camera_size)
 
     return {"model": model, "demonstration": demonstration, "seed": seed, "camera_size": camera_size,
-            "env": getattr(args, "env", "blocks")}
+            "env": getattr(args, "env", None)}

@@ -320,3 +320,31 @@ def test_a_skills_row_on_some_variations_says_which_and_whether_they_were_held_o
     assert variations_label({**row, "variations": every}) == ""
     assert variations_tag("pick-place", held) == "variations-1-6-11-16"
     assert variations_tag("pick-place", every) == variations_tag("pick-place", None) == ""
+
+
+@pytest.mark.parametrize("env_name", ["pick-place", "blocks"])
+def test_a_skills_benchmark_worker_makes_the_policy_for_the_env_it_evaluates(tmp_path, monkeypatch, env_name):
+    """`evaluate_part` (a worker of benchmarks/skills/run.py) hands its env to the policy plug-in:
+    a policy of that env is made, one of the other env is refused (CheckpointError)."""
+    import skills.sim
+    import skills.skill_eval
+    from benchmarks.skills.run import evaluate_part
+    from planner.errors import CheckpointError
+    from skills.policy.occp.checkpoint import save_policy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    tiny = dict(image_size=32, demo_size=16, demo_frames=2, width=8, embedding=16, layers=1, heads=2, hidden=32)
+    for env in ("pick-place", "blocks"):
+        save_policy(PolicyNet(PolicyConfig(variant="mosaic-cod-gt-bb", **tiny)), tmp_path / env, {"env": env})
+
+    class NoEnv:
+        def close(self):
+            pass
+
+    monkeypatch.setattr(skills.sim, "make_env", lambda *a, **k: NoEnv())
+    monkeypatch.setattr(skills.skill_eval, "evaluate_skill", lambda policy, *a: policy.config["env"])
+    assert evaluate_part(str(tmp_path / env_name), env_name, [], [], 1, 1, 0) == env_name
+    other = "blocks" if env_name == "pick-place" else "pick-place"
+    with pytest.raises(CheckpointError, match=f"trained on '{other}', not '{env_name}'"):
+        evaluate_part(str(tmp_path / other), env_name, [], [], 1, 1, 0)

@@ -79,7 +79,7 @@ def _run_scene(problem: str, cubes: int, index: int, opts: dict) -> dict:
 
     torch.set_num_threads(1)
     seed = random.Random(f"sim-{opts['seed']}-{index}").randrange(2**31)
-    context = argparse.Namespace(seed=seed, camera_size=128)
+    context = argparse.Namespace(seed=seed, camera_size=128, env="blocks")
     perception = _WithTruth(make_perception(opts["perception"], plugin_context(context, opts["perception_model"])))
     policy = make_policy(opts["skills"], plugin_context(context, opts["skills_model"]))
     task = load_task(BLOCKSWORLD_DOMAIN, problem)

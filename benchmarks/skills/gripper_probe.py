@@ -30,14 +30,12 @@ def main() -> None:
 
     from skills.episodes import run_episode_retrying
     from skills.policy import make_policy
-    from skills.policy.occp.checkpoint import load_policy
     from skills.sim import make_env
     from skills.skill_eval import episode_seed
     from tamp.arguments import plugin_context, variations_and_cubes
 
     variations, cubes = variations_and_cubes(args.env, args.variations, args.cubes)
-    load_policy(args.policy, args.env)  # a policy of the other env fails here
-    policy = make_policy("occp", plugin_context(args, args.policy))
+    policy = make_policy("occp", plugin_context(args, args.policy))  # a policy of the other env fails here
     env = make_env(args.env, robot="ur5e", **({"cubes": cubes} if args.env == "blocks" else {}))
     log = Events(env, policy)
     print("| variation | episode | outcome | policy steps | close: mass, eef - object x, y, z (m) | placing mass on "

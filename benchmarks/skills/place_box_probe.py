@@ -30,7 +30,7 @@ def probe_part(policy_dir: str, variations: list[str], cubes: list[str], episode
     from tamp.arguments import plugin_context
 
     torch.set_num_threads(1)
-    policy = make_policy("occp", plugin_context(argparse.Namespace(seed=seed), Path(policy_dir)))
+    policy = make_policy("occp", plugin_context(argparse.Namespace(seed=seed, env="blocks"), Path(policy_dir)))
     env = make_env("blocks", robot="ur5e", cubes=cubes)
     truth, rows, reset = {}, [], policy.reset
 

@@ -54,7 +54,7 @@ def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list
     from tamp.arguments import plugin_context
 
     torch.set_num_threads(1)
-    context = plugin_context(argparse.Namespace(seed=seed), Path(policy))
+    context = plugin_context(argparse.Namespace(seed=seed, env=env_name), Path(policy))
     if release_lift is not None:
         context["release_lift"] = release_lift
     context["place_box"] = place_box

@@ -45,9 +45,7 @@ def run(args) -> int:
         if args.video:
             raise UsageError("--video: the scripted policy renders no frames; give a learned --policy")
         policy = make_policy("scripted")
-    else:
-        from skills.policy.occp.checkpoint import load_policy
-        load_policy(args.policy, args.env)  # a missing or foreign checkpoint fails here, before any simulation
+    else:  # a missing checkpoint or one of the other env fails here, before any simulation
         policy = make_policy("occp", plugin_context(args, Path(args.policy)))
     apply_verbose(args)
     extra = {"cubes": cubes} if args.env == "blocks" else {}

@@ -29,6 +29,7 @@ def add_parser(sub) -> None:
                    help="checkpoint of a learned policy (default: checkpoints/occp-blocks)")
     p.add_argument("--seed", type=int, default=0, help="seed of the simulation")
     p.add_argument("--plan-only", action="store_true", help="print the plan and its skills, do not simulate")
+    p.set_defaults(env="blocks")  # the env its plug-ins run in (plugin_context)
     p.add_argument("--video", type=Path, default=None,
                    help="write the execution as .mp4 or .gif with ground-truth boxes (renders every step)")
     p.add_argument("--camera-size", type=positive(int), default=128, metavar="PX", help="square image size")
