@@ -30,6 +30,10 @@ FULL_REFERENCE = Path(os.environ.get("TAMP_REFERENCE", REPO.parent / "shared" / 
 VENDORED_REFERENCE = Path(__file__).resolve().parent / "data" / "reference" / "blocksworld"
 
 
+TINY_POLICY = dict(image_size=32, demo_size=16, demo_frames=2, width=8, embedding=16, layers=1, heads=2,
+                   hidden=32)  # a policy network small enough to train in a test
+
+
 def have_full_reference() -> bool:
     return (FULL_REFERENCE / "problems" / "domain.pddl").exists()
 

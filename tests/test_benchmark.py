@@ -7,7 +7,7 @@ import pytest
 
 from benchmarks.report import load_reference, markdown_table, table, write_report
 from benchmarks.runner import ResultsBusy, parse_configurations, results_lock, run_benchmark
-from conftest import reference
+from conftest import TINY_POLICY, reference
 
 
 @pytest.fixture
@@ -334,9 +334,8 @@ def test_a_skills_benchmark_worker_makes_the_policy_for_the_env_it_evaluates(tmp
     from skills.policy.occp.config import PolicyConfig
     from skills.policy.occp.model import PolicyNet
 
-    tiny = dict(image_size=32, demo_size=16, demo_frames=2, width=8, embedding=16, layers=1, heads=2, hidden=32)
     for env in ("pick-place", "blocks"):
-        save_policy(PolicyNet(PolicyConfig(variant="mosaic-cod-gt-bb", **tiny)), tmp_path / env, {"env": env})
+        save_policy(PolicyNet(PolicyConfig(variant="mosaic-cod-gt-bb", **TINY_POLICY)), tmp_path / env, {"env": env})
 
     class NoEnv:
         def close(self):

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import torch
 
+from conftest import TINY_POLICY
 from skills.policy import mixture
 from skills.policy.occp.config import VARIANTS
 from skills.policy.occp.feeds import batch_of
@@ -67,9 +68,6 @@ def test_the_mass_above_a_threshold_is_the_weighted_logistic_tail():
     assert mixture.mass_above(p).item() == pytest.approx(expected)
     draws = mixture.sample(p.float().expand(40_000, 1, 6), torch.Generator().manual_seed(2))
     assert (draws > 0).float().mean().item() == pytest.approx(expected, abs=0.01)
-
-
-TINY_POLICY = dict(image_size=32, demo_size=16, demo_frames=2, width=8, embedding=16, layers=1, heads=2, hidden=32)
 
 
 def tiny_batch(n=4, per_demo=2, seed=0):
