@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The thesis' baselines (Tables 3.6 / 3.9) trained by the shipped occp-pick-place's own recipe
+# (checkpoints/README.md), so that a baseline differs from OCCP in its network alone: 10 epochs at
+# the default learning rate and 10 at 1e-3 on the clean episodes (CLEAN: benchmarks/cod/
+# collect_pick_place.sh's folder), then two runs of 8 epochs at 1e-3 on the DART episodes (DART:
+# benchmarks/skills/collect_pick_place.sh's folder), each from the previous weights, no auxiliary
+# losses; then 16 x 10 x 1 rollouts (benchmarks/skills/run.py). OCCP's last step, the placing
+# module's refit, has no counterpart in a one-module network and is left out. About 2 hours a
+# variant on the 2-core development machine, so the script resumes: rerun it after a kill or in a
+# later session (a finished step is skipped; train-policy resumes its own runs).
+#   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh COD OUT_PREFIX CLEAN DART
+set -euo pipefail
+usage="usage: bash benchmarks/skills/occp_recipe_baselines.sh COD OUT_PREFIX CLEAN DART"
+cod=${1:?$usage} prefix=${2:?$usage} clean=${3:?$usage} dart=${4:?$usage}
+clean_data=("$clean/ur5e.hdf5" "$clean/panda.hdf5")
+dart_data=("$dart/ur5e-noise-0.hdf5" "$dart/ur5e-noise-1.hdf5" "$dart/panda.hdf5")
+
+train_step() {  # OUT INIT_FROM(or -) LR(or -) EPOCHS DATASET...
+    local out=$1 init=$2 lr=$3 epochs=$4
+    shift 4
+    [[ -e "$out/.recipe-step-trained" ]] && return
+    local extra=()
+    [[ $init == - ]] || extra+=(--init-from "$init")
+    [[ $lr == - ]] || extra+=(--lr "$lr")
+    tamp train-policy --variant "$variant" --env pick-place --data "$@" ${detector[@]+"${detector[@]}"} \
+        ${extra[@]+"${extra[@]}"} --epochs "$epochs" --render-workers 2 --out "$out"
+    touch "$out/.recipe-step-trained"
+}
+
+for variant in ${VARIANTS:-mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p}; do
+    out="$prefix-$variant"
+    detector=()
+    [[ $variant == mosaic || $variant == mosaic-p || $variant == *-gt-bb* ]] || detector=(--cod "$cod")
+    train_step "$out-clean1" - - 10 "${clean_data[@]}"
+    train_step "$out-clean2" "$out-clean1" 1e-3 10 "${clean_data[@]}"
+    train_step "$out-dart1" "$out-clean2" 1e-3 8 "${dart_data[@]}"
+    train_step "$out" "$out-dart1" 1e-3 8 "${dart_data[@]}"
+    if [[ ! -e "$out/.baseline-evaluated" ]]; then
+        python benchmarks/skills/run.py --policy "$out" --env pick-place --episodes 10 --repeats 1 --workers 2
+        touch "$out/.baseline-evaluated"
+    fi
+done
