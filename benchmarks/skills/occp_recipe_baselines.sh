@@ -4,10 +4,12 @@
 # the default learning rate and 10 at 1e-3 on the clean episodes (CLEAN: benchmarks/cod/
 # collect_pick_place.sh's folder), then two runs of 8 epochs at 1e-3 on the DART episodes (DART:
 # benchmarks/skills/collect_pick_place.sh's folder), each from the previous weights, no auxiliary
-# losses; then 16 x 10 x 1 rollouts (benchmarks/skills/run.py). OCCP's last step, the placing
-# module's refit, has no counterpart in a one-module network and is left out. About 2 hours a
-# variant on the 2-core development machine, so the script resumes: rerun it after a kill or in a
-# later session (a finished step is skipped; train-policy resumes its own runs).
+# losses; then 16 x 10 x 1 rollouts (benchmarks/skills/run.py). OCCP's last step refits its
+# placing module alone on the frozen backbone (40 epochs, 16 demonstrations a batch): its
+# counterpart here refits the variant's modules the same way (OUT_PREFIX-VARIANT-refit), rolled
+# out too. About 2.5 hours a variant on the 2-core development machine, so the script resumes:
+# rerun it after a kill or in a later session (a finished step is skipped; train-policy resumes
+# its own runs).
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh COD OUT_PREFIX CLEAN DART
 set -euo pipefail
 usage="usage: bash benchmarks/skills/occp_recipe_baselines.sh COD OUT_PREFIX CLEAN DART"
@@ -15,7 +17,7 @@ cod=${1:?$usage} prefix=${2:?$usage} clean=${3:?$usage} dart=${4:?$usage}
 clean_data=("$clean/ur5e.hdf5" "$clean/panda.hdf5")
 dart_data=("$dart/ur5e-noise-0.hdf5" "$dart/ur5e-noise-1.hdf5" "$dart/panda.hdf5")
 
-train_step() {  # OUT INIT_FROM(or -) LR(or -) EPOCHS DATASET...
+train_step() {  # OUT INIT_FROM(or -) LR(or -) EPOCHS DATASET... [TRAIN-POLICY OPTION...]
     local out=$1 init=$2 lr=$3 epochs=$4
     shift 4
     [[ -e "$out/.recipe-step-trained" ]] && return
@@ -27,6 +29,12 @@ train_step() {  # OUT INIT_FROM(or -) LR(or -) EPOCHS DATASET...
     touch "$out/.recipe-step-trained"
 }
 
+evaluate() {  # POLICY
+    [[ -e "$1/.baseline-evaluated" ]] && return
+    python benchmarks/skills/run.py --policy "$1" --env pick-place --episodes 10 --repeats 1 --workers 2
+    touch "$1/.baseline-evaluated"
+}
+
 for variant in ${VARIANTS:-mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p}; do
     out="$prefix-$variant"
     detector=()
@@ -35,8 +43,11 @@ for variant in ${VARIANTS:-mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p}; do
     train_step "$out-clean2" "$out-clean1" 1e-3 10 "${clean_data[@]}"
     train_step "$out-dart1" "$out-clean2" 1e-3 8 "${dart_data[@]}"
     train_step "$out" "$out-dart1" 1e-3 8 "${dart_data[@]}"
-    if [[ ! -e "$out/.baseline-evaluated" ]]; then
-        python benchmarks/skills/run.py --policy "$out" --env pick-place --episodes 10 --repeats 1 --workers 2
-        touch "$out/.baseline-evaluated"
-    fi
+    evaluate "$out"
+    case $variant in
+        mosaic-cod*) modules=place ;;
+        *) modules=control ;;
+    esac
+    train_step "$out-refit" "$out" 1e-3 40 "${dart_data[@]}" --modules "$modules" --batch-demos 16
+    evaluate "$out-refit"
 done
