@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # The thesis' baselines (Tables 3.6 / 3.9) trained by the shipped occp-pick-place's own recipe
 # (checkpoints/README.md): the same data, epochs and learning rates (today's code), so that a
-# baseline differs from OCCP in its network and its boxes: 10 epochs at the default learning rate and 10 at 1e-3 on the clean episodes (CLEAN: benchmarks/cod/
-# collect_pick_place.sh's folder), then two runs of 8 epochs at 1e-3 on the DART episodes (DART:
-# benchmarks/skills/collect_pick_place.sh's folder), each from the previous weights, no auxiliary
-# losses; then 16 x 10 x 1 rollouts (benchmarks/skills/run.py). OCCP's last step refits its
-# placing module alone on the frozen backbone (40 epochs, 16 demonstrations a batch): its
-# counterpart here refits the variant's modules the same way (OUT_PREFIX-VARIANT-refit; a
-# one-module variant's only module, so reaching too), rolled out too. About 2.5 hours a variant
-# on the 2-core development machine, so the script resumes: rerun it after a kill or in a later session (a finished step is skipped; train-policy resumes
-# its own runs). A step's marker does not record its arguments: give other data a new OUT_PREFIX.
-# DETECTOR feeds the variants that take the detector's boxes (mosaic-ctod-p: the CTOD).
+# baseline differs from OCCP in its network and its boxes: 10 epochs at the default learning rate
+# and 10 at 1e-3 on the clean episodes (CLEAN: benchmarks/cod/collect_pick_place.sh's folder), then
+# two runs of 8 epochs at 1e-3 on the DART episodes (DART: benchmarks/skills/collect_pick_place.sh's
+# folder), each from the previous weights, no auxiliary losses; then 16 x 10 x 1 rollouts
+# (benchmarks/skills/run.py). OCCP's last step refits its placing module alone on the frozen
+# backbone (40 epochs, 16 demonstrations a batch): its counterpart here refits the variant's modules
+# the same way (OUT_PREFIX-VARIANT-refit; a one-module variant's only module, so reaching too),
+# rolled out too. About 2.5 hours a variant on the 2-core development machine, so the script
+# resumes: rerun it after a kill or in a later session (a finished step is skipped; train-policy
+# resumes its own runs). A step's marker does not record its arguments: give other data a new
+# OUT_PREFIX. DETECTOR feeds the variants that take the detector's boxes (mosaic-ctod-p: the CTOD).
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh DETECTOR OUT_PREFIX CLEAN DART
 set -euo pipefail
 usage="usage: bash benchmarks/skills/occp_recipe_baselines.sh DETECTOR OUT_PREFIX CLEAN DART"
