@@ -15,17 +15,12 @@ usage="usage: bash benchmarks/skills/e2e_baselines.sh ENV COD OUT_PREFIX DATASET
 env=${1:?$usage} cod=${2:?$usage} prefix=${3:?$usage}
 shift 3
 (( $# )) || { echo "$usage" >&2; exit 2; }
+source "$(dirname "${BASH_SOURCE[0]}")/baseline_steps.sh"
 for variant in ${VARIANTS:-mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p}; do
     out="$prefix-$variant"
-    detector=()
-    [[ $variant == mosaic || $variant == mosaic-p || $variant == *-gt-bb* ]] || detector=(--cod "$cod")
-    if [[ ! -e "$out/.baseline-trained" ]]; then
-        tamp train-policy --variant "$variant" --env "$env" --data "$@" ${detector[@]+"${detector[@]}"} \
-            ${AUX---inverse-weight 1 --contrastive-weight 1} --epochs "${EPOCHS:-30}" --render-workers 2 --out "$out"
-        touch "$out/.baseline-trained"
-    fi
-    if [[ ! -e "$out/.baseline-evaluated" ]]; then
-        python benchmarks/skills/run.py --policy "$out" --env "$env" --episodes 10 --repeats 1 --workers 2
-        touch "$out/.baseline-evaluated"
-    fi
+    detector_options "$variant" "$cod"
+    # shellcheck disable=SC2086  # AUX is a list of options
+    train_once "$out" .baseline-trained --variant "$variant" --env "$env" --data "$@" ${detector[@]+"${detector[@]}"} \
+        ${AUX---inverse-weight 1 --contrastive-weight 1} --epochs "${EPOCHS:-30}" --render-workers 2
+    evaluate_once "$out" "$env"
 done

@@ -15,12 +15,11 @@ env=$1 backbone=$2 cod=$3 prefix=$4
 shift 4
 common=(--env "$env" --data "$@" --backbone-from "$backbone" --epochs 40 --lr 1e-3 --batch-demos 16
         --render-workers 2)
+source "$(dirname "${BASH_SOURCE[0]}")/baseline_steps.sh"
 train() {  # VARIANT MODULES [DETECTOR OPTIONS...]
-    local variant=$1 modules=$2 out="$prefix-$1"
+    local variant=$1 modules=$2
     shift 2
-    [[ -e "$out/.baseline-trained" ]] && return
-    tamp train-policy --variant "$variant" --modules "$modules" "${common[@]}" "$@" --out "$out"
-    touch "$out/.baseline-trained"
+    train_once "$prefix-$variant" .baseline-trained --variant "$variant" --modules "$modules" "${common[@]}" "$@"
 }
 # shellcheck disable=SC2086  # COD_ARGS is a list of options
 train mosaic-cod-p reach,place --cod "$cod" ${COD_ARGS:-}
@@ -28,8 +27,5 @@ train mosaic-cod-gt-bb-p reach,place
 train mosaic-ctod-p control --cod "$cod"
 train mosaic-p control
 for variant in mosaic-cod-p mosaic-cod-gt-bb-p mosaic-ctod-p mosaic-p; do
-    out="$prefix-$variant"
-    [[ -e "$out/.baseline-evaluated" ]] && continue
-    python benchmarks/skills/run.py --policy "$out" --env "$env" --episodes 10 --repeats 1 --workers 2
-    touch "$out/.baseline-evaluated"
+    evaluate_once "$prefix-$variant" "$env"
 done

@@ -1,55 +1,71 @@
 #!/usr/bin/env bash
-# The thesis' baselines (Tables 3.6 / 3.9) trained by the shipped occp-pick-place's own recipe
+# The thesis' baselines (Tables 3.6 / 3.9) trained by the shipped OCCP's own recipe of ENV
 # (checkpoints/README.md): the same data, epochs and learning rates (today's code), so that a
-# baseline differs from OCCP in its network and its boxes: 10 epochs at the default learning rate
-# and 10 at 1e-3 on the clean episodes (CLEAN: benchmarks/cod/collect_pick_place.sh's folder), then
-# two runs of 8 epochs at 1e-3 on the DART episodes (DART: benchmarks/skills/collect_pick_place.sh's
-# folder), each from the previous weights, no auxiliary losses; then 16 x 10 x 1 rollouts
-# (benchmarks/skills/run.py). OCCP's last step refits its placing module alone on the frozen
-# backbone (40 epochs, 16 demonstrations a batch): its counterpart here refits the variant's modules
-# the same way (OUT_PREFIX-VARIANT-refit; a one-module variant's only module, so reaching too),
-# rolled out too. About 2.5 hours a variant on the 2-core development machine, so the script
-# resumes: rerun it after a kill or in a later session (a finished step is skipped; train-policy
-# resumes its own runs). A step's marker does not record its arguments: give other data a new
-# OUT_PREFIX. DETECTOR feeds the variants that take the detector's boxes (mosaic-ctod-p: the CTOD).
-#   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh DETECTOR OUT_PREFIX CLEAN DART
+# baseline differs from OCCP in its network and its boxes; no auxiliary losses. Each step starts
+# from the previous one's weights.
+#   pick-place (occp-pick-place): 10 epochs at the default learning rate and 10 at 1e-3 on the
+#     clean episodes (CLEAN: benchmarks/cod/collect_pick_place.sh's folder), then twice 8 epochs at
+#     1e-3 on the DART episodes (DART: benchmarks/skills/collect_pick_place.sh's folder).
+#   blocks (occp-blocks): from the variant's pick-place policy by this script (PICK_PLACE_PREFIX:
+#     that run's OUT_PREFIX; its refit, as occp-blocks started from the shipped occp-pick-place),
+#     twice 8 epochs at 1e-3 on the blocks episodes (DATA: benchmarks/cod/collect_data.sh's folder
+#     with DART noise, its ur5e-*.hdf5 and panda-*.hdf5).
+# Then 16 x 10 x 1 rollouts (benchmarks/skills/run.py, OUT_PREFIX-VARIANT). OCCP's last step refits
+# its placing module alone on the frozen backbone (40 epochs, 16 demonstrations a batch; on blocks
+# on held place boxes, the placing samples whose box is not the expert's place left out): its
+# counterpart here refits the variant's modules the same way (OUT_PREFIX-VARIANT-refit; a
+# one-module variant's only module, so reaching too; held boxes for mosaic-cod-p alone, the one
+# variant fed the detector's place box), rolled out too. About 2.5 hours a variant on pick-place,
+# 1.5 on blocks, on the 2-core development machine, so the script resumes: rerun it after a kill or
+# in a later session (a finished step is skipped; train-policy resumes its own runs). A step's
+# marker does not record its arguments: give other data a new OUT_PREFIX. DETECTOR feeds the
+# variants that take the detector's boxes (mosaic-ctod-p: the CTOD of ENV).
+#   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh pick-place DETECTOR OUT_PREFIX CLEAN DART
+#   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh blocks DETECTOR OUT_PREFIX PICK_PLACE_PREFIX DATA
 set -euo pipefail
-usage="usage: bash benchmarks/skills/occp_recipe_baselines.sh DETECTOR OUT_PREFIX CLEAN DART"
-detector_dir=${1:?$usage} prefix=${2:?$usage} clean=${3:?$usage} dart=${4:?$usage}
-clean_data=("$clean/ur5e.hdf5" "$clean/panda.hdf5")
-dart_data=("$dart/ur5e-noise-0.hdf5" "$dart/ur5e-noise-1.hdf5" "$dart/panda.hdf5")
+usage="usage: bash benchmarks/skills/occp_recipe_baselines.sh pick-place DETECTOR OUT_PREFIX CLEAN DART
+       bash benchmarks/skills/occp_recipe_baselines.sh blocks DETECTOR OUT_PREFIX PICK_PLACE_PREFIX DATA"
+(( $# == 5 )) && [[ $1 == pick-place || $1 == blocks ]] || { echo "$usage" >&2; exit 2; }
+env=$1 detector_dir=$2 prefix=$3
+source "$(dirname "${BASH_SOURCE[0]}")/baseline_steps.sh"
+if [[ $env == pick-place ]]; then
+    clean_data=("$4/ur5e.hdf5" "$4/panda.hdf5")
+    data=("$5/ur5e-noise-0.hdf5" "$5/ur5e-noise-1.hdf5" "$5/panda.hdf5")
+else
+    pick_place_prefix=$4
+    data=("$5"/ur5e-*.hdf5 "$5"/panda-*.hdf5)
+fi
 
-train_step() {  # OUT INIT_FROM(or -) LR(or -) EPOCHS DATASET... [TRAIN-POLICY OPTION...]
+step() {  # OUT INIT_FROM(or -) LR(or -) EPOCHS DATASET... [TRAIN-POLICY OPTION...]
     local out=$1 init=$2 lr=$3 epochs=$4
     shift 4
-    [[ -e "$out/.recipe-step-trained" ]] && return
     local extra=()
     [[ $init == - ]] || extra+=(--init-from "$init")
     [[ $lr == - ]] || extra+=(--lr "$lr")
-    tamp train-policy --variant "$variant" --env pick-place --data "$@" ${detector[@]+"${detector[@]}"} \
-        ${extra[@]+"${extra[@]}"} --epochs "$epochs" --render-workers 2 --out "$out"
-    touch "$out/.recipe-step-trained"
-}
-
-evaluate() {  # POLICY
-    [[ -e "$1/.baseline-evaluated" ]] && return
-    python benchmarks/skills/run.py --policy "$1" --env pick-place --episodes 10 --repeats 1 --workers 2
-    touch "$1/.baseline-evaluated"
+    train_once "$out" .recipe-step-trained --variant "$variant" --env "$env" --data "$@" \
+        ${detector[@]+"${detector[@]}"} ${extra[@]+"${extra[@]}"} --epochs "$epochs" --render-workers 2
 }
 
 for variant in ${VARIANTS:-mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p}; do
     out="$prefix-$variant"
-    detector=()
-    [[ $variant == mosaic || $variant == mosaic-p || $variant == *-gt-bb* ]] || detector=(--cod "$detector_dir")
-    train_step "$out-clean1" - - 10 "${clean_data[@]}"
-    train_step "$out-clean2" "$out-clean1" 1e-3 10 "${clean_data[@]}"
-    train_step "$out-dart1" "$out-clean2" 1e-3 8 "${dart_data[@]}"
-    train_step "$out" "$out-dart1" 1e-3 8 "${dart_data[@]}"
-    evaluate "$out"
+    detector_options "$variant" "$detector_dir"
+    if [[ $env == pick-place ]]; then
+        step "$out-clean1" - - 10 "${clean_data[@]}"
+        step "$out-clean2" "$out-clean1" 1e-3 10 "${clean_data[@]}"
+        step "$out-dart1" "$out-clean2" 1e-3 8 "${data[@]}"
+        step "$out" "$out-dart1" 1e-3 8 "${data[@]}"
+    else
+        step "$out-1" "$pick_place_prefix-$variant-refit" 1e-3 8 "${data[@]}"
+        step "$out" "$out-1" 1e-3 8 "${data[@]}"
+    fi
+    evaluate_once "$out" "$env"
     case $variant in
-        mosaic-cod*) modules=place ;;
-        *) modules=control ;;
+        mosaic-cod*) refit=(--modules place) ;;
+        *) refit=(--modules control) ;;
     esac
-    train_step "$out-refit" "$out" 1e-3 40 "${dart_data[@]}" --modules "$modules" --batch-demos 16
-    evaluate "$out-refit"
+    if [[ $env == blocks && ${#detector[@]} -gt 0 && $variant == mosaic-cod* ]]; then
+        refit+=(--place-box held --only-boxed-places)
+    fi
+    step "$out-refit" "$out" 1e-3 40 "${data[@]}" "${refit[@]}" --batch-demos 16
+    evaluate_once "$out-refit" "$env"
 done
