@@ -3,9 +3,9 @@
 # (checkpoints/README.md): the same data, epochs and learning rates (today's code), so that a
 # baseline differs from OCCP in its network and its boxes; no auxiliary losses. Each step starts
 # from the previous one's weights.
-#   pick-place (occp-pick-place): 10 epochs at the default learning rate and 10 at 1e-3 on the
-#     clean episodes (CLEAN: benchmarks/cod/collect_pick_place.sh's folder), then twice 8 epochs at
-#     1e-3 on the DART episodes (DART: benchmarks/skills/collect_pick_place.sh's folder).
+#   pick-place (occp-pick-place): 10 epochs at the default learning rate and 10 at 1e-3 on the clean
+#     episodes (CLEAN: benchmarks/cod/collect_pick_place.sh's folder), then twice 8 epochs at 1e-3
+#     on the DART episodes (DART: benchmarks/skills/collect_pick_place.sh's folder).
 #   blocks (occp-blocks): from the variant's pick-place policy by this script (PICK_PLACE_PREFIX:
 #     that run's OUT_PREFIX; its refit, as occp-blocks started from the shipped occp-pick-place),
 #     twice 8 epochs at 1e-3 on the blocks episodes (DATA: benchmarks/cod/collect_data.sh's folder
@@ -13,13 +13,13 @@
 # Then 16 x 10 x 1 rollouts (benchmarks/skills/run.py, OUT_PREFIX-VARIANT). OCCP's last step refits
 # its placing module alone on the frozen backbone (40 epochs, 16 demonstrations a batch; on blocks
 # on held place boxes, the placing samples whose box is not the expert's place left out): its
-# counterpart here refits the variant's modules the same way (OUT_PREFIX-VARIANT-refit; a
-# one-module variant's only module, so reaching too; held boxes for mosaic-cod-p alone, the one
-# variant fed the detector's place box), rolled out too. About 2.5 hours a variant on pick-place,
-# 1.5 on blocks, on the 2-core development machine, so the script resumes: rerun it after a kill or
-# in a later session (a finished step is skipped; train-policy resumes its own runs). A step's
-# marker does not record its arguments: give other data a new OUT_PREFIX. DETECTOR feeds the
-# variants that take the detector's boxes (mosaic-ctod-p: the CTOD of ENV).
+# counterpart here refits the variant's modules the same way (OUT_PREFIX-VARIANT-refit; a one-module
+# variant's only module, so reaching too; held boxes for mosaic-cod-p alone, the one variant fed the
+# detector's place box), rolled out too. About 2.5 hours a variant on pick-place, about 2 on blocks
+# (estimated from OCCP-blocks' steps), on the 2-core development machine, so the script resumes:
+# rerun it after a kill or in a later session (a finished step is skipped; train-policy resumes its
+# own runs). A step's marker does not record its arguments: give other data a new OUT_PREFIX.
+# DETECTOR feeds the variants that take the detector's boxes (mosaic-ctod-p: the CTOD of ENV).
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh pick-place DETECTOR OUT_PREFIX CLEAN DART
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh blocks DETECTOR OUT_PREFIX PICK_PLACE_PREFIX DATA
 set -euo pipefail
