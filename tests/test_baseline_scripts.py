@@ -58,26 +58,39 @@ def test_the_pick_place_recipe_is_occp_pick_places_steps_then_a_refit_and_a_reru
     assert run_script(tmp_path, *args, variants="mosaic-ctod-p mosaic-cod-gt-bb-p") == []
 
 
-def test_the_blocks_recipe_starts_from_the_variants_pick_place_refit_and_holds_only_the_detectors_place_box(
+def test_the_blocks_recipe_starts_from_the_variants_pick_place_policy_and_holds_only_the_detectors_place_box(
         tmp_path):
     (tmp_path / "B").mkdir()
     for name in ("ur5e-0.hdf5", "ur5e-1.hdf5", "panda-0.hdf5", "notes.txt"):
         (tmp_path / "B" / name).touch()
     data = ["B/ur5e-0.hdf5", "B/ur5e-1.hdf5", "B/panda-0.hdf5"]
-    lines = run_script(tmp_path, "occp_recipe_baselines.sh", "blocks", "COD", "runs/b", "runs/pp", "B",
-                       variants="mosaic-p mosaic-cod-p")
+    variants = "mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p mosaic-cod-p"
+    args = ("occp_recipe_baselines.sh", "blocks", "COD", "runs/b", "runs/pp", "B")
+    lines = run_script(tmp_path, *args, variants=variants)
     p, c = "runs/b-mosaic-p", "runs/b-mosaic-cod-p"
     assert lines[:5] == [
-        train("mosaic-p", "blocks", data, "--init-from runs/pp-mosaic-p-refit --lr 1e-3 --epochs 8", out=f"{p}-1"),
+        train("mosaic-p", "blocks", data, "--init-from runs/pp-mosaic-p --lr 1e-3 --epochs 8", out=f"{p}-1"),
         train("mosaic-p", "blocks", data, f"--init-from {p}-1 --lr 1e-3 --epochs 8", out=p),
         EVAL.format(p, "blocks"),
         train("mosaic-p", "blocks", data, f"--modules control --batch-demos 16 --init-from {p} --lr 1e-3 --epochs 40",
               out=f"{p}-refit"),
         EVAL.format(f"{p}-refit", "blocks")]
-    assert lines[5] == train("mosaic-cod-p", "blocks", data, "--cod COD --init-from runs/pp-mosaic-cod-p-refit "
-                             "--lr 1e-3 --epochs 8", out=f"{c}-1")
-    assert lines[8] == train("mosaic-cod-p", "blocks", data, "--modules place --place-box held --only-boxed-places "
-                             f"--batch-demos 16 --cod COD --init-from {c} --lr 1e-3 --epochs 40", out=f"{c}-refit")
+    assert len(lines) == 20
+    assert lines[15] == train("mosaic-cod-p", "blocks", data, "--cod COD --init-from runs/pp-mosaic-cod-p "
+                              "--lr 1e-3 --epochs 8", out=f"{c}-1")
+    assert lines[18] == train("mosaic-cod-p", "blocks", data, "--modules place --place-box held --only-boxed-places "
+                              f"--batch-demos 16 --cod COD --init-from {c} --lr 1e-3 --epochs 40", out=f"{c}-refit")
+    assert [i for i, line in enumerate(lines) if "--place-box" in line] == [18]
+    assert run_script(tmp_path, *args, variants=variants) == []
+
+
+def test_the_blocks_recipe_refuses_a_data_folder_without_agent_or_demonstrator_episodes(tmp_path):
+    (tmp_path / "B").mkdir()
+    (tmp_path / "B" / "ur5e-0.hdf5").touch()
+    done = subprocess.run(["bash", str(SCRIPTS / "occp_recipe_baselines.sh"), "blocks", "COD", "runs/b", "runs/pp",
+                           "B"], capture_output=True, text=True, cwd=tmp_path, timeout=60)
+    assert (done.returncode, done.stderr) == (2, "B: no ur5e-*.hdf5 or no panda-*.hdf5 in it\n")
+    assert not (tmp_path / "runs").exists()
 
 
 @pytest.mark.parametrize("args", [("CTOD", "runs/r", "C", "D"), ("stack", "CTOD", "runs/r", "C", "D")])
@@ -94,6 +107,7 @@ def test_the_end_to_end_and_frozen_scripts_feed_the_detector_to_the_box_fed_vari
     assert trained[0] == train("mosaic-p", "pick-place", ["a.hdf5"], "--inverse-weight 1 --contrastive-weight 1 "
                                "--epochs 30", out="runs/e-mosaic-p")
     assert lines[1] == EVAL.format("runs/e-mosaic-p", "pick-place")
+    assert run_script(tmp_path, "e2e_baselines.sh", "pick-place", "COD", "runs/e", "a.hdf5") == []
     lines = run_script(tmp_path, "frozen_baselines.sh", "blocks", "BB", "COD", "runs/f", "a.hdf5")
     assert [line.split()[3] for line in lines[:4]] == ["mosaic-cod-p", "mosaic-cod-gt-bb-p", "mosaic-ctod-p",
                                                         "mosaic-p"]

@@ -7,19 +7,22 @@
 #     episodes (CLEAN: benchmarks/cod/collect_pick_place.sh's folder), then twice 8 epochs at 1e-3
 #     on the DART episodes (DART: benchmarks/skills/collect_pick_place.sh's folder).
 #   blocks (occp-blocks): from the variant's pick-place policy by this script (PICK_PLACE_PREFIX:
-#     that run's OUT_PREFIX; its refit, as occp-blocks started from the shipped occp-pick-place),
-#     twice 8 epochs at 1e-3 on the blocks episodes (DATA: benchmarks/cod/collect_data.sh's folder
-#     with DART noise, its ur5e-*.hdf5 and panda-*.hdf5).
+#     that run's OUT_PREFIX; its four steps before the refit, the weights occp-blocks started from:
+#     occp-pick-place before its placing refit, commit 6b8a602), twice 8 epochs at 1e-3 on the
+#     blocks episodes (DATA: benchmarks/cod/collect_data.sh's folder with DART noise, its
+#     ur5e-*.hdf5 and panda-*.hdf5).
 # Then 16 x 10 x 1 rollouts (benchmarks/skills/run.py, OUT_PREFIX-VARIANT). OCCP's last step refits
 # its placing module alone on the frozen backbone (40 epochs, 16 demonstrations a batch; on blocks
 # on held place boxes, the placing samples whose box is not the expert's place left out): its
 # counterpart here refits the variant's modules the same way (OUT_PREFIX-VARIANT-refit; a one-module
 # variant's only module, so reaching too; held boxes for mosaic-cod-p alone, the one variant fed the
-# detector's place box), rolled out too. About 2.5 hours a variant on pick-place, about 2 on blocks
-# (estimated from OCCP-blocks' steps), on the 2-core development machine, so the script resumes:
-# rerun it after a kill or in a later session (a finished step is skipped; train-policy resumes its
-# own runs). A step's marker does not record its arguments: give other data a new OUT_PREFIX.
-# DETECTOR feeds the variants that take the detector's boxes (mosaic-ctod-p: the CTOD of ENV).
+# detector's place box; OCCP-blocks refitted twice, first on the per-frame boxes of a newer
+# detector, then on held boxes: here once, on today's detector), rolled out too. About 2.5 hours a
+# variant on pick-place, about 2 on blocks (estimated from OCCP-blocks' steps), on the 2-core
+# development machine, so the script resumes: rerun it after a kill or in a later session (a
+# finished step is skipped; train-policy resumes its own runs). A step's marker does not record its
+# arguments: give other data a new OUT_PREFIX. DETECTOR feeds the variants that take the detector's
+# boxes (mosaic-ctod-p: the CTOD of ENV).
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh pick-place DETECTOR OUT_PREFIX CLEAN DART
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh blocks DETECTOR OUT_PREFIX PICK_PLACE_PREFIX DATA
 set -euo pipefail
@@ -34,6 +37,7 @@ if [[ $env == pick-place ]]; then
 else
     pick_place_prefix=$4
     data=("$5"/ur5e-*.hdf5 "$5"/panda-*.hdf5)
+    [[ -e ${data[0]} && -e ${data[-1]} ]] || { echo "$5: no ur5e-*.hdf5 or no panda-*.hdf5 in it" >&2; exit 2; }
 fi
 
 step() {  # OUT INIT_FROM(or -) LR(or -) EPOCHS DATASET... [TRAIN-POLICY OPTION...]
@@ -55,7 +59,7 @@ for variant in ${VARIANTS:-mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p}; do
         step "$out-dart1" "$out-clean2" 1e-3 8 "${data[@]}"
         step "$out" "$out-dart1" 1e-3 8 "${data[@]}"
     else
-        step "$out-1" "$pick_place_prefix-$variant-refit" 1e-3 8 "${data[@]}"
+        step "$out-1" "$pick_place_prefix-$variant" 1e-3 8 "${data[@]}"
         step "$out" "$out-1" 1e-3 8 "${data[@]}"
     fi
     evaluate_once "$out" "$env"
