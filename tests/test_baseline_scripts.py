@@ -115,3 +115,13 @@ def test_the_end_to_end_and_frozen_scripts_feed_the_detector_to_the_box_fed_vari
     assert lines[4:] == [EVAL.format(f"runs/f-{v}", "blocks")
                          for v in ("mosaic-cod-p", "mosaic-cod-gt-bb-p", "mosaic-ctod-p", "mosaic-p")]
     assert run_script(tmp_path, "frozen_baselines.sh", "blocks", "BB", "COD", "runs/f", "a.hdf5") == []
+
+
+def test_the_scripts_detector_rule_is_the_policy_configs_for_every_variant():
+    from skills.policy.occp.config import VARIANTS, PolicyConfig
+
+    probe = f'source {SCRIPTS / "baseline_steps.sh"}; for v in {" ".join(VARIANTS)}; do ' \
+            'detector_options "$v" DET; echo "$v ${detector[*]}"; done'
+    printed = subprocess.run(["bash", "-c", probe], capture_output=True, text=True, check=True).stdout
+    fed = {line.split()[0]: line.split()[1:] == ["--cod", "DET"] for line in printed.splitlines()}
+    assert fed == {v: PolicyConfig(variant=v).detector_boxes for v in VARIANTS}

@@ -69,6 +69,12 @@ class PolicyConfig:
         return parse_variant(self.variant)[2]
 
     @property
+    def detector_boxes(self) -> bool:
+        """Whether the detector's boxes feed the control modules (not mosaic's, which sees no
+        boxes, nor -gt-bb's, fed the simulator's)."""
+        return self.base != "mosaic" and not self.gt_boxes
+
+    @property
     def modules(self) -> tuple[str, ...]:
         """The control modules: `reach` and `place` for mosaic-cod, else one `control`."""
         return ("reach", "place") if self.base == "mosaic-cod" else ("control",)
