@@ -124,4 +124,4 @@ def test_the_scripts_detector_rule_is_the_policy_configs_for_every_variant():
             'detector_options "$v" DET; echo "$v ${detector[*]}"; done'
     printed = subprocess.run(["bash", "-c", probe], capture_output=True, text=True, check=True).stdout
     fed = {line.split()[0]: line.split()[1:] == ["--cod", "DET"] for line in printed.splitlines()}
-    assert fed == {v: PolicyConfig(variant=v).detector_boxes for v in VARIANTS}
+    assert fed == {v: PolicyConfig(variant=v).detector_fed for v in VARIANTS}

@@ -5,7 +5,7 @@
 # detector_options VARIANT DETECTOR: sets the array `detector` to what train-policy needs for
 # VARIANT: `--cod DETECTOR` for the variants fed the detector's boxes, nothing for those that see
 # none (mosaic, mosaic-p) or the simulator's (*-gt-bb*), for which train-policy refuses --cod: the
-# rule of PolicyConfig.detector_boxes (skills/policy/occp/config.py), which a test checks it against.
+# rule of PolicyConfig.detector_fed (skills/policy/occp/config.py), which a test checks it against.
 detector_options() {
     detector=()
     [[ $1 == mosaic || $1 == mosaic-p || $1 == *-gt-bb* ]] || detector=(--cod "$2")

@@ -51,7 +51,7 @@ class LearnedPolicy:
         self.net, self.config = load_policy(model or DEFAULT_MODEL, env)
         self.c = self.net.config
         self.detector = None
-        if self.c.detector_boxes:
+        if self.c.detector_fed:
             from perception.cod.checkpoint import load_detector
             self.detector, _ = load_detector(detector or self.config.get("cod"), self.config["env"])
         self.demonstration = demonstration

@@ -117,7 +117,7 @@ def run(args) -> int:
     if modules and backbone is not None and set(modules) != set(model_cfg.modules):
         raise UsageError(f"--modules with --backbone-from: the control modules start fresh, so train all of "
                          f"{model_cfg.variant}'s ({','.join(model_cfg.modules)})")
-    needs_detector = model_cfg.detector_boxes
+    needs_detector = model_cfg.detector_fed
     if needs_detector and args.cod is None:
         raise UsageError(f"--variant {args.variant} is fed the detector's boxes: give --cod DIR")
     if not needs_detector and args.cod is not None:

@@ -69,7 +69,7 @@ class PolicyConfig:
         return parse_variant(self.variant)[2]
 
     @property
-    def detector_boxes(self) -> bool:
+    def detector_fed(self) -> bool:
         """Whether the detector's boxes feed the control modules (not mosaic's, which sees no
         boxes, nor -gt-bb's, fed the simulator's)."""
         return self.base != "mosaic" and not self.gt_boxes
