@@ -13,8 +13,9 @@ STAND_IN = '#!/usr/bin/env bash\necho "{name} $*"\nwhile (( $# )); do [[ $1 == -
 EVAL = "python benchmarks/skills/run.py --policy {} --env {} --episodes 10 --repeats 1 --workers 2"
 
 
-def run_script(tmp_path, script, *args, variants=None):
-    """Runs SCRIPT with ARGS in tmp_path; returns its printed commands."""
+def run_script(tmp_path, script, *args, variants=None, **settings):
+    """Runs SCRIPT with ARGS in tmp_path, VARIANTS and `settings` in its environment; returns its
+    printed commands."""
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir(exist_ok=True)
     for name in ("tamp", "python"):
@@ -23,6 +24,7 @@ def run_script(tmp_path, script, *args, variants=None):
     env = dict(os.environ, PATH=f"{bin_dir}:{os.environ['PATH']}")
     if variants is not None:
         env["VARIANTS"] = variants
+    env.update(settings)
     done = subprocess.run(["bash", str(SCRIPTS / script), *args], capture_output=True, text=True,
                           cwd=tmp_path, env=env, timeout=60)
     assert done.returncode == 0, done.stderr
@@ -56,6 +58,14 @@ def test_the_pick_place_recipe_is_occp_pick_places_steps_then_a_refit_and_a_reru
     assert lines[12] == train("mosaic-cod-gt-bb-p", "pick-place", dart, f"--modules place --batch-demos 16 "
                               f"--init-from {g} --lr 1e-3 --epochs 40", out=f"{g}-refit")
     assert run_script(tmp_path, *args, variants="mosaic-ctod-p mosaic-cod-gt-bb-p") == []
+
+
+def test_the_recipes_network_options_go_to_its_first_step_alone(tmp_path):
+    lines = run_script(tmp_path, "occp_recipe_baselines.sh", "pick-place", "CTOD", "runs/r", "C", "D",
+                       variants="mosaic-p", NETWORK_OPTS="--demo-in-control")
+    assert lines[0] == train("mosaic-p", "pick-place", ["C/ur5e.hdf5", "C/panda.hdf5"], "--demo-in-control",
+                             "--epochs 10", out="runs/r-mosaic-p-clean1")
+    assert len(lines) == 7 and not any("--demo-in-control" in line for line in lines[1:])
 
 
 def test_the_blocks_recipe_starts_from_the_variants_pick_place_policy_and_holds_only_the_detectors_place_box(

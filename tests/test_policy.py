@@ -102,6 +102,43 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     assert params.shape == (1, 7, 3 * 3)
 
 
+@pytest.mark.parametrize("variant", ["mosaic-p", "mosaic-cod-p"])
+def test_with_demo_in_control_the_last_demonstration_frame_is_read_out_beside_the_agent_frame(variant):
+    """The control embedding is [agent read-out, last demonstration frame's read-out]; with the
+    attention layers taken out, the first half sees no demonstration and the second only its last
+    frame. The network trains (a few steps lower its loss)."""
+    from torch import nn
+
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    net = PolicyNet(PolicyConfig(variant=variant, demo_in_control=True, **TINY_POLICY))
+    e, b = net.config.embedding, tiny_batch()
+    assert net.config.control_dim == 2 * e
+    bb = net.backbone
+    bb.attention = nn.Identity()
+    tokens = bb.demo_tokens(b["demos"]).repeat_interleave(b["per_demo"], dim=0)
+    z = bb(b["images"], tokens)
+    agent = bb.token_proj(bb.encoder(b["images"]) + bb.agent_pos)
+    assert torch.allclose(z[:, :e], bb.out_norm(bb.readout(agent.flatten(1))), atol=1e-6)
+    last = bb.token_proj(tokens[:, -bb.demo_frame_tokens:])
+    assert torch.allclose(z[:, e:], bb.demo_readout(last.flatten(1)), atol=1e-6)
+    first_frame_changed = tokens.clone()
+    first_frame_changed[:, 0] += 1.0
+    assert torch.equal(bb(b["images"], first_frame_changed), z)
+    net = PolicyNet(net.config)
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
+    losses = []
+    for _ in range(40):
+        loss = net.loss(b)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(loss.item())
+    assert losses[-1] < 0.9 * losses[0]
+
+
 def test_a_saved_policy_loads_with_the_weights_and_input_statistics_it_was_saved_with(tmp_path):
     """save_policy / load_policy: the loaded network (its control modules' input statistics
     included) gives bit for bit the outputs of the one in memory."""
@@ -404,6 +441,25 @@ def test_eval_skill_bad_input_is_one_line_before_any_simulation(tmp_path, capsys
     assert main(["eval-skill", *[a.replace("{tmp}", str(tmp_path)) for a in argv]]) == code
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+def test_demo_in_control_from_a_policy_without_it_is_refused_before_any_rendering(tmp_path, capsys):
+    from skills.policy.occp.checkpoint import save_policy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+    from tamp.cli import main
+
+    data = tmp_path / "d.hdf5"
+    assert main(["collect", "--episodes", "1", "--no-render", "--out", str(data)]) == 0
+    save_policy(PolicyNet(PolicyConfig(variant="mosaic-p", **TINY_POLICY)), tmp_path / "start", {"env": "blocks"})
+    capsys.readouterr()
+    for start in ("--init-from", "--backbone-from"):
+        assert main(["train-policy", "--env", "blocks", "--variant", "mosaic-p", "--demo-in-control", start,
+                     str(tmp_path / "start"), "--data", str(data), "--out", str(tmp_path / "p"),
+                     "--cache", str(tmp_path / "cache")]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "is a network without the demonstration's embedding" in err
+    assert not (tmp_path / "cache").exists() and not (tmp_path / "p").exists()
 
 
 def test_plan_and_execute_refuses_a_pick_place_policy_before_any_simulation(tmp_path, capsys, monkeypatch):
@@ -995,13 +1051,14 @@ def test_the_strong_view_shifts_each_image_by_at_most_a_sixteenth_and_jitters_ea
     assert grey.min() >= 0.5 * 0.8 - 1e-6 and grey.max() <= 0.5 * 1.2 + 1e-6 and grey.unique().numel() > 10
 
 
-def test_the_auxiliary_losses_fall_on_a_tiny_batch_and_the_target_follows_by_ema():
+@pytest.mark.parametrize("demo_in_control", [False, True])
+def test_the_auxiliary_losses_fall_on_a_tiny_batch_and_the_target_follows_by_ema(demo_in_control):
     from skills.policy.occp.auxiliary import MOMENTUM, MosaicAuxiliary
     from skills.policy.occp.config import PolicyConfig
     from skills.policy.occp.model import PolicyNet
 
     torch.manual_seed(0)
-    net = PolicyNet(PolicyConfig(variant="mosaic-p", **TINY_POLICY))
+    net = PolicyNet(PolicyConfig(variant="mosaic-p", demo_in_control=demo_in_control, **TINY_POLICY))
     aux = MosaicAuxiliary(net, 1.0, 1.0)
     batch = {**tiny_batch(n=8, per_demo=4), "group": torch.tensor([0] * 4 + [1] * 4),
              "episode": torch.tensor([0] * 4 + [1] * 4), "step": torch.tensor([0, 4, 8, 12] * 2)}

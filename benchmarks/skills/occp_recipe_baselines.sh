@@ -22,7 +22,9 @@
 # development machine, so the script resumes: rerun it after a kill or in a later session (a
 # finished step is skipped; train-policy resumes its own runs). A step's marker does not record its
 # arguments: give other data a new OUT_PREFIX. DETECTOR feeds the variants that take the detector's
-# boxes (mosaic-ctod-p: the CTOD of ENV).
+# boxes (mosaic-ctod-p: the CTOD of ENV). NETWORK_OPTS: train-policy options of the new network of
+# the pick-place recipe's first step (e.g. --demo-in-control); every later step, blocks' too, starts
+# from its weights and keeps its architecture.
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh pick-place DETECTOR OUT_PREFIX CLEAN DART
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh blocks DETECTOR OUT_PREFIX PICK_PLACE_PREFIX DATA
 set -euo pipefail
@@ -30,6 +32,7 @@ usage="usage: bash benchmarks/skills/occp_recipe_baselines.sh pick-place DETECTO
        bash benchmarks/skills/occp_recipe_baselines.sh blocks DETECTOR OUT_PREFIX PICK_PLACE_PREFIX DATA"
 (( $# == 5 )) && [[ $1 == pick-place || $1 == blocks ]] || { echo "$usage" >&2; exit 2; }
 env=$1 detector_dir=$2 prefix=$3
+read -ra network_opts <<< "${NETWORK_OPTS:-}"
 source "$(dirname "${BASH_SOURCE[0]}")/baseline_steps.sh"
 if [[ $env == pick-place ]]; then
     clean_data=("$4/ur5e.hdf5" "$4/panda.hdf5")
@@ -54,7 +57,7 @@ for variant in ${VARIANTS:-mosaic-p mosaic-ctod-p mosaic-cod-gt-bb-p}; do
     out="$prefix-$variant"
     detector_options "$variant" "$detector_dir"
     if [[ $env == pick-place ]]; then
-        step "$out-clean1" - - 10 "${clean_data[@]}"
+        step "$out-clean1" - - 10 "${clean_data[@]}" ${network_opts[@]+"${network_opts[@]}"}
         step "$out-clean2" "$out-clean1" 1e-3 10 "${clean_data[@]}"
         step "$out-dart1" "$out-clean2" 1e-3 8 "${data[@]}"
         step "$out" "$out-dart1" 1e-3 8 "${data[@]}"

@@ -35,6 +35,11 @@ def add_parser(sub) -> None:
     p.add_argument("--out", type=output_folder, required=True, help="checkpoint folder")
     p.add_argument("--action-repeat", type=positive(int), default=d.action_repeat,
                    help="control steps per policy step (20 Hz control / repeat = the policy's rate)")
+    p.add_argument("--demo-in-control", action="store_true",
+                   help="also feed the control modules the demonstration's own embedding (its last frame read "
+                        "out after the attention layers; MOSAIC's concat_demo_act, set in the thesis' runs), not "
+                        "only what the attention carries into the agent's (a new network: not with an "
+                        "--init-from or --backbone-from policy without it)")
     p.add_argument("--epochs", type=positive(int), default=10, help="passes over the training samples")
     p.add_argument("--lr", type=positive(float), default=t.lr, help="AdamW peak learning rate")
     p.add_argument("--batch-demos", type=positive(int), default=t.demos_per_batch,
@@ -85,7 +90,8 @@ def run(args) -> int:
     from skills.policy.occp.train import train
     from tamp import __version__
 
-    model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat)
+    model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat,
+                             demo_in_control=args.demo_in_control)
     holdout = holdout_variations(args.env, args.holdout_variations)
     if args.modules and (args.inverse_weight or args.contrastive_weight):
         raise UsageError("--inverse-weight / --contrastive-weight train the backbone: not with --modules")
@@ -108,6 +114,9 @@ def run(args) -> int:
                              f"{(model_cfg.variant, model_cfg.action_repeat)} (with --modules, a variant "
                              "fed the other boxes, -gt-bb or the detector's, is a start too)")
         model_cfg = start.config
+    if args.demo_in_control and not model_cfg.demo_in_control:
+        source = args.init_from if start is not None else args.backbone_from
+        raise UsageError(f"--demo-in-control: {source} is a network without the demonstration's embedding")
     modules = list(dict.fromkeys(m for m in args.modules.split(",") if m))
     if modules and start is None and backbone is None:
         raise UsageError("--modules trains some modules on a trained backbone: give --init-from or --backbone-from DIR")

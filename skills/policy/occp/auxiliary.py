@@ -48,7 +48,7 @@ class MosaicAuxiliary(nn.Module):
 
     def __init__(self, policy, inverse_weight: float, contrastive_weight: float):
         super().__init__()
-        e = policy.config.embedding
+        e = policy.config.control_dim
         self.inverse_weight, self.contrastive_weight = inverse_weight, contrastive_weight
         self.repeat = policy.config.action_repeat
         if inverse_weight:

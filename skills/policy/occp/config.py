@@ -38,7 +38,11 @@ class PolicyConfig:
     """A MOSAIC backbone: one residual encoder for agent and demonstration frames (stride 16),
     their tokens related by `layers` self-attention layers, the agent tokens read out flattened
     into the control embedding; per control module an MLP to a mixture of `mixtures` discretised
-    logistics per action dimension. The policy acts every `action_repeat` control steps."""
+    logistics per action dimension. The policy acts every `action_repeat` control steps. With
+    `demo_in_control` the demonstration's last frame, read out after the attention layers as the
+    agent frame is, is concatenated to the control embedding (MOSAIC's `concat_demo_act`, which
+    the thesis' runs set), so the control modules see the demonstration directly as well as
+    through the attention."""
 
     variant: str = "mosaic-cod"
     image_size: int = 128
@@ -52,6 +56,7 @@ class PolicyConfig:
     mixtures: int = 3
     bins: int = 256
     action_repeat: int = 4
+    demo_in_control: bool = False
 
     def __post_init__(self):
         parse_variant(self.variant)
@@ -73,6 +78,11 @@ class PolicyConfig:
         """Whether the detector's boxes feed the control modules (not mosaic's, which sees no
         boxes, nor -gt-bb's, fed the simulator's)."""
         return self.base != "mosaic" and not self.gt_boxes
+
+    @property
+    def control_dim(self) -> int:
+        """The size of the control embedding the control modules take."""
+        return self.embedding * (2 if self.demo_in_control else 1)
 
     @property
     def modules(self) -> tuple[str, ...]:

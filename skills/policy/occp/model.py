@@ -4,8 +4,10 @@ One residual encoder turns agent frames (stride 16: 8 x 8 tokens at 128 px) and 
 frames (4 x 4 tokens each at 64 px) into tokens; learned position (and frame) embeddings; `layers`
 pre-norm self-attention layers relate all of them; the control embedding z is a linear map of the
 agent tokens, each first projected to `SPATIAL_DIM` channels, flattened in image order (a mean over
-tokens would discard where things are, which is what reaching needs). A control module is an MLP from [z, box, proprioception] (as the variant has them)
-to the parameters of a discretised logistic mixture per action dimension (`skills.policy.mixture`).
+tokens would discard where things are, which is what reaching needs); with `demo_in_control` the
+last demonstration frame's tokens, read out the same way, are concatenated to it (MOSAIC's
+`concat_demo_act`). A control module is an MLP from [z, box, proprioception] (as the variant has
+them) to the parameters of a discretised logistic mixture per action dimension (`skills.policy.mixture`).
 The demonstration's tokens are computed once per skill (`demo_tokens`) and reused every step.
 """
 from __future__ import annotations
@@ -40,7 +42,7 @@ class FrameEncoder(nn.Module):
 
 
 class ControlBackbone(nn.Module):
-    """Agent frame + demonstration tokens -> control embedding z (B, E)."""
+    """Agent frame + demonstration tokens -> control embedding z (B, `PolicyConfig.control_dim`)."""
 
     def __init__(self, c: PolicyConfig):
         super().__init__()
@@ -54,6 +56,9 @@ class ControlBackbone(nn.Module):
         self.token_proj = nn.Linear(e, SPATIAL_DIM)
         self.readout = nn.Linear(self.agent_tokens * SPATIAL_DIM, e)
         self.out_norm = nn.LayerNorm(e)
+        self.demo_frame_tokens = (c.demo_size // STRIDE) ** 2
+        self.demo_readout = (nn.Sequential(nn.Linear(self.demo_frame_tokens * SPATIAL_DIM, e), nn.LayerNorm(e))
+                             if c.demo_in_control else None)
 
     def demo_tokens(self, clips: torch.Tensor) -> torch.Tensor:
         """(B, T, 3, s, s) demonstration frames -> (B, T * n, E) tokens (once per skill)."""
@@ -62,9 +67,14 @@ class ControlBackbone(nn.Module):
         return tokens.flatten(1, 2)
 
     def forward(self, images: torch.Tensor, demo_tokens: torch.Tensor) -> torch.Tensor:
+        """(B, `control_dim`): the agent tokens' read-out, then (`demo_in_control`) the last
+        demonstration frame's."""
         tokens = torch.cat([self.encoder(images) + self.agent_pos, demo_tokens], dim=1)
-        agent = self.token_proj(self.attention(tokens)[:, :self.agent_tokens])
-        return self.out_norm(self.readout(agent.flatten(1)))
+        attended = self.token_proj(self.attention(tokens))
+        z = self.out_norm(self.readout(attended[:, :self.agent_tokens].flatten(1)))
+        if self.demo_readout is None:
+            return z
+        return torch.cat([z, self.demo_readout(attended[:, -self.demo_frame_tokens:].flatten(1))], dim=1)
 
 
 class ControlModule(nn.Module):
@@ -83,7 +93,7 @@ class ControlModule(nn.Module):
         self.z_gate = nn.Parameter(torch.zeros(1)) if extra else None  # mosaic: z is all it has
         self.register_buffer("extra_mean", torch.zeros(extra))
         self.register_buffer("extra_std", torch.ones(extra))
-        self.net = nn.Sequential(nn.Linear(c.embedding + extra, c.hidden), nn.ReLU(inplace=True),
+        self.net = nn.Sequential(nn.Linear(c.control_dim + extra, c.hidden), nn.ReLU(inplace=True),
                                  nn.Linear(c.hidden, c.hidden), nn.ReLU(inplace=True),
                                  nn.Linear(c.hidden, ACTION_DIM * 3 * c.mixtures))
 
@@ -124,7 +134,7 @@ class PolicyNet(nn.Module):
         return self.control_params(self.backbone(images, demo_tokens), boxes, proprio, placing)
 
     def control_params(self, z, boxes=None, proprio=None, placing=None) -> torch.Tensor:
-        """The mixture parameters from control embeddings z (B, E): what `forward` gives after the backbone."""
+        """The mixture parameters from control embeddings z (B, `control_dim`): what `forward` gives after the backbone."""
         out = {name: self.control[name](z, *extra) for name, extra in self._extras(boxes, proprio).items()}
         if "control" in out:
             return out["control"]
@@ -151,7 +161,7 @@ class PolicyNet(nn.Module):
                 self.control[name].standardise(x.mean(0), std.clamp_min(MIN_STD), keep_outputs)
 
     def embed(self, batch: dict) -> torch.Tensor:
-        """The control embeddings z (B, E) of a training batch (`feeds.batch_of`), each
+        """The control embeddings z (B, `control_dim`) of a training batch (`feeds.batch_of`), each
         demonstration's tokens computed once for its samples."""
         tokens = self.backbone.demo_tokens(batch["demos"]).repeat_interleave(batch["per_demo"], dim=0)
         return self.backbone(batch["images"], tokens)

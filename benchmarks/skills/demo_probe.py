@@ -1,0 +1,108 @@
+"""Does a policy use its demonstration? On agent episodes it was not trained on, every sample is
+fed once with a demonstration of its own variation and once with each of two swapped ones: a
+demonstration of another object to the same place ("other object") and of the same object to
+another place ("other place"). Printed per policy, swap and module (reaching: the samples before
+the expert's first close; placing: after it): the behaviour-cloning NLL of the expert's action
+(its rise over the own demonstration's is what the demonstration tells the network), and how far
+the arm action (the mixture's mode, x y z) moves from the own demonstration's, beside the mean
+size of the expert's x y z labels. A network that ignores its demonstration shows no rise and no
+move; one that follows it shows both, most in the reaching module for "other object".
+
+Box-fed variants get the samples' ground-truth boxes in every condition (not the detector's, which
+would change with the demonstration), so their rows measure what the backbone takes from the
+demonstration beyond the boxes.
+
+    python benchmarks/skills/demo_probe.py --policy checkpoints/mosaic-pick-place checkpoints/occp-pick-place \
+        --data runs/probe-pp/ur5e.hdf5 runs/probe-pp/panda.hdf5 --env pick-place
+
+It reads the frames cache `tamp train-policy` writes (rendering the datasets first if missing).
+"""
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import torch
+
+SWAPS = ("own", "other object", "other place")
+BATCH = 128
+
+
+def swapped_demos(samples, rng: np.random.Generator) -> dict[str, np.ndarray]:
+    """Per swap, one demonstration index per sample (-1 where the swap has no demonstration):
+    a random one of the sample's own variation, of another pick with the same place, of the same
+    pick with another place (variations are 'env/pick/place')."""
+    parts = lambda v: v.split("/")[1:]
+    demo_parts = [parts(v) for v in samples.demo_variation]
+    wanted = {"own": lambda p, q: p == q,
+              "other object": lambda p, q: p[0] != q[0] and p[1] == q[1],
+              "other place": lambda p, q: p[0] == q[0] and p[1] != q[1]}
+    out = {swap: np.full(len(samples), -1) for swap in SWAPS}
+    for v in np.unique(samples.variation):
+        mine = np.flatnonzero(samples.variation == v)
+        for swap, fits in wanted.items():
+            pool = [i for i, q in enumerate(demo_parts) if fits(parts(v), q)]
+            if pool:
+                out[swap][mine] = rng.choice(pool, len(mine))
+    return out
+
+
+@torch.no_grad()
+def outputs(net, samples, demo_idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(per-sample NLL of the expert's action, the arm action's mode x y z) with demonstrations `demo_idx`."""
+    from skills.policy import mixture
+
+    image = lambda a: torch.from_numpy(a).float().div_(255)
+    tokens = net.backbone.demo_tokens(image(samples.demos).permute(0, 1, 4, 2, 3).contiguous())
+    nll, modes = [], []
+    for start in range(0, len(samples), BATCH):
+        s = slice(start, start + BATCH)
+        z = net.backbone(image(samples.images[s]).permute(0, 3, 1, 2).contiguous(), tokens[demo_idx[s]])
+        params = net.control_params(z, torch.from_numpy(np.nan_to_num(samples.boxes[s], nan=0.0)),
+                                    torch.from_numpy(samples.proprio[s]), torch.from_numpy(samples.placing[s]))
+        actions = torch.from_numpy(samples.actions[s])
+        nll.append(-mixture.log_prob(params, actions, net.config.bins).sum(-1).numpy())
+        modes.append(mixture.mode(params)[:, :3].numpy())
+    return np.concatenate(nll), np.concatenate(modes)
+
+
+def rows(name: str, net, samples, swaps: dict[str, np.ndarray]) -> list[str]:
+    """The table rows of one policy: per module and swap, samples, NLL, its rise and the move."""
+    base_nll, base_mode = outputs(net, samples, swaps["own"])
+    label_size = np.abs(samples.actions[:, :3]).mean(1)
+    out = []
+    for swap in SWAPS:
+        nll, mode = (base_nll, base_mode) if swap == "own" else outputs(net, samples, swaps[swap])
+        move = np.abs(mode - base_mode).mean(1)
+        for module, where in (("reaching", ~samples.placing), ("placing", samples.placing)):
+            m = where & (swaps[swap] >= 0)
+            out.append(f"| {name} | {swap} | {module} | {m.sum()} | {nll[m].mean():.2f} | "
+                       f"{nll[m].mean() - base_nll[m].mean():+.2f} | {move[m].mean():.3f} | {label_size[m].mean():.3f} |")
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--policy", type=Path, nargs="+", required=True, help="policy checkpoint folders")
+    ap.add_argument("--data", type=Path, nargs="+", required=True, help="agent and demonstrator datasets")
+    ap.add_argument("--env", required=True, choices=("blocks", "pick-place"))
+    ap.add_argument("--cache", type=Path, default=Path("runs/policy-frames"))
+    ap.add_argument("--seed", type=int, default=0)
+    args = ap.parse_args()
+    from skills.policy.occp.checkpoint import load_policy
+    from skills.policy.occp.data import load
+
+    torch.set_num_threads(2)
+    print("| policy | demonstration | module | samples | NLL | rise | arm move (mode x y z) | expert label size |")
+    print("|---|---|---|---|---|---|---|---|")
+    for path in args.policy:
+        net, _ = load_policy(path, args.env)
+        c = net.config
+        samples = load(args.data, args.env, args.cache, c.image_size, c.action_repeat, c.demo_frames, c.demo_size)
+        swaps = swapped_demos(samples, np.random.default_rng(args.seed))
+        print("\n".join(rows(f"`{path}` ({c.variant})", net, samples, swaps)), flush=True)
+
+
+if __name__ == "__main__":
+    main()
