@@ -104,9 +104,10 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
 
 @pytest.mark.parametrize("variant", ["mosaic-p", "mosaic-cod-p"])
 def test_with_demo_in_control_the_last_demonstration_frame_is_read_out_beside_the_agent_frame(variant):
-    """The control embedding is [agent read-out, last demonstration frame's read-out]; with the
-    attention layers taken out, the first half sees no demonstration and the second only its last
-    frame. The network trains (a few steps lower its loss)."""
+    """The control embedding is [agent read-out, last demonstration frame's read-out], both after
+    the attention layers: with them, a change of the first demonstration frame reaches both halves;
+    with them taken out, the first half sees no demonstration and the second only its last frame.
+    The network trains (a few steps lower its loss)."""
     from torch import nn
 
     from skills.policy.occp.config import PolicyConfig
@@ -117,15 +118,17 @@ def test_with_demo_in_control_the_last_demonstration_frame_is_read_out_beside_th
     e, b = net.config.embedding, tiny_batch()
     assert net.config.control_dim == 2 * e
     bb = net.backbone
-    bb.attention = nn.Identity()
     tokens = bb.demo_tokens(b["demos"]).repeat_interleave(b["per_demo"], dim=0)
+    first_frame_changed = tokens.clone()
+    first_frame_changed[:, 0] = torch.randn(tokens.shape[0], tokens.shape[2])  # frame 0's one token (16 px)
+    z, z_changed = bb(b["images"], tokens), bb(b["images"], first_frame_changed)
+    assert (z[:, :e] - z_changed[:, :e]).abs().max() > 1e-3 and (z[:, e:] - z_changed[:, e:]).abs().max() > 1e-3
+    bb.attention = nn.Identity()
     z = bb(b["images"], tokens)
     agent = bb.token_proj(bb.encoder(b["images"]) + bb.agent_pos)
     assert torch.allclose(z[:, :e], bb.out_norm(bb.readout(agent.flatten(1))), atol=1e-6)
     last = bb.token_proj(tokens[:, -bb.demo_frame_tokens:])
     assert torch.allclose(z[:, e:], bb.demo_readout(last.flatten(1)), atol=1e-6)
-    first_frame_changed = tokens.clone()
-    first_frame_changed[:, 0] += 1.0
     assert torch.equal(bb(b["images"], first_frame_changed), z)
     net = PolicyNet(net.config)
     opt = torch.optim.Adam(net.parameters(), lr=3e-3)
@@ -139,7 +142,8 @@ def test_with_demo_in_control_the_last_demonstration_frame_is_read_out_beside_th
     assert losses[-1] < 0.9 * losses[0]
 
 
-def test_a_saved_policy_loads_with_the_weights_and_input_statistics_it_was_saved_with(tmp_path):
+@pytest.mark.parametrize("demo_in_control", [False, True])
+def test_a_saved_policy_loads_with_the_weights_and_input_statistics_it_was_saved_with(tmp_path, demo_in_control):
     """save_policy / load_policy: the loaded network (its control modules' input statistics
     included) gives bit for bit the outputs of the one in memory."""
     from skills.policy.occp.checkpoint import load_policy, save_policy
@@ -147,7 +151,7 @@ def test_a_saved_policy_loads_with_the_weights_and_input_statistics_it_was_saved
     from skills.policy.occp.model import PolicyNet
 
     torch.manual_seed(0)
-    net = PolicyNet(PolicyConfig(variant="mosaic-cod-p", **TINY_POLICY)).eval()
+    net = PolicyNet(PolicyConfig(variant="mosaic-cod-p", demo_in_control=demo_in_control, **TINY_POLICY)).eval()
     b = tiny_batch()
     net.standardise_inputs(b["boxes"] * 3 + 1, b["proprio"] * 2 - 1)  # statistics that are not identity
     save_policy(net, tmp_path / "p", {"env": "pick-place"})

@@ -1,12 +1,14 @@
-"""Does a policy use its demonstration? On agent episodes it was not trained on, every sample is
-fed once with a demonstration of its own variation and once with each of two swapped ones: a
-demonstration of another object to the same place ("other object") and of the same object to
-another place ("other place"). Printed per policy, swap and module (reaching: the samples before
-the expert's first close; placing: after it): the behaviour-cloning NLL of the expert's action
-(its rise over the own demonstration's is what the demonstration tells the network), and how far
-the arm action (the mixture's mode, x y z) moves from the own demonstration's, beside the mean
-size of the expert's x y z labels. A network that ignores its demonstration shows no rise and no
-move; one that follows it shows both, most in the reaching module for "other object".
+"""Does a policy use its demonstration? On agent episodes (give ones it was not trained on), every
+sample is fed a demonstration of its own variation ("own"), then another demonstration of its own
+variation ("own, another": what any change of demonstration does), one of another object to the
+same place ("other object") and one of the same object to another place ("other place"). Printed
+per policy, demonstration and module (reaching: the samples up to and including the expert's
+first close; placing: after it): the behaviour-cloning NLL of the expert's action, its rise over
+the "own" demonstration's, and how far the arm action (the mixture's mode, x y z) moves from the
+"own" one's, beside the mean size of the expert's x y z labels. A network that ignores its
+demonstration shows no rise and no move; one that follows it shows both for the swaps, most in the
+reaching module for "other object", and little for "own, another". Samples whose variation has
+fewer than two demonstrations, or none to swap to, are left out of the rows that need them.
 
 Box-fed variants get the samples' ground-truth boxes in every condition (not the detector's, which
 would change with the demonstration), so their rows measure what the backbone takes from the
@@ -25,22 +27,27 @@ from pathlib import Path
 import numpy as np
 import torch
 
-SWAPS = ("own", "other object", "other place")
+SWAPS = ("own", "own, another", "other object", "other place")
 BATCH = 128
 
 
 def swapped_demos(samples, rng: np.random.Generator) -> dict[str, np.ndarray]:
-    """Per swap, one demonstration index per sample (-1 where the swap has no demonstration):
-    a random one of the sample's own variation, of another pick with the same place, of the same
-    pick with another place (variations are 'env/pick/place')."""
+    """Per entry of SWAPS, one demonstration index per sample (-1 where there is none to take):
+    random ones of the sample's own variation (two different ones), of another pick with the same
+    place, of the same pick with another place (variations are 'env/pick/place')."""
     parts = lambda v: v.split("/")[1:]
     demo_parts = [parts(v) for v in samples.demo_variation]
-    wanted = {"own": lambda p, q: p == q,
-              "other object": lambda p, q: p[0] != q[0] and p[1] == q[1],
+    wanted = {"other object": lambda p, q: p[0] != q[0] and p[1] == q[1],
               "other place": lambda p, q: p[0] == q[0] and p[1] != q[1]}
     out = {swap: np.full(len(samples), -1) for swap in SWAPS}
     for v in np.unique(samples.variation):
         mine = np.flatnonzero(samples.variation == v)
+        own = np.flatnonzero(samples.demo_variation == v)
+        if not len(own):
+            continue
+        out["own"][mine] = rng.choice(own, len(mine))
+        if len(own) > 1:
+            out["own, another"][mine] = [rng.choice(own[own != i]) for i in out["own"][mine]]
         for swap, fits in wanted.items():
             pool = [i for i, q in enumerate(demo_parts) if fits(parts(v), q)]
             if pool:
@@ -50,7 +57,8 @@ def swapped_demos(samples, rng: np.random.Generator) -> dict[str, np.ndarray]:
 
 @torch.no_grad()
 def outputs(net, samples, demo_idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(per-sample NLL of the expert's action, the arm action's mode x y z) with demonstrations `demo_idx`."""
+    """(per-sample NLL of the expert's action, the arm action's mode x y z) with demonstrations
+    `demo_idx`; every demonstration's tokens are computed once (not per batch as `feeds.batch_of`)."""
     from skills.policy import mixture
 
     image = lambda a: torch.from_numpy(a).float().div_(255)
@@ -69,14 +77,14 @@ def outputs(net, samples, demo_idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]
 
 def rows(name: str, net, samples, swaps: dict[str, np.ndarray]) -> list[str]:
     """The table rows of one policy: per module and swap, samples, NLL, its rise and the move."""
-    base_nll, base_mode = outputs(net, samples, swaps["own"])
+    base_nll, base_mode = outputs(net, samples, np.maximum(swaps["own"], 0))  # -1s are left out below
     label_size = np.abs(samples.actions[:, :3]).mean(1)
     out = []
     for swap in SWAPS:
-        nll, mode = (base_nll, base_mode) if swap == "own" else outputs(net, samples, swaps[swap])
+        nll, mode = (base_nll, base_mode) if swap == "own" else outputs(net, samples, np.maximum(swaps[swap], 0))
         move = np.abs(mode - base_mode).mean(1)
         for module, where in (("reaching", ~samples.placing), ("placing", samples.placing)):
-            m = where & (swaps[swap] >= 0)
+            m = where & (swaps["own"] >= 0) & (swaps[swap] >= 0)
             out.append(f"| {name} | {swap} | {module} | {m.sum()} | {nll[m].mean():.2f} | "
                        f"{nll[m].mean() - base_nll[m].mean():+.2f} | {move[m].mean():.3f} | {label_size[m].mean():.3f} |")
     return out

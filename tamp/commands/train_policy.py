@@ -37,9 +37,9 @@ def add_parser(sub) -> None:
                    help="control steps per policy step (20 Hz control / repeat = the policy's rate)")
     p.add_argument("--demo-in-control", action="store_true",
                    help="also feed the control modules the demonstration's own embedding (its last frame read "
-                        "out after the attention layers; MOSAIC's concat_demo_act, set in the thesis' runs), not "
-                        "only what the attention carries into the agent's (a new network: not with an "
-                        "--init-from or --backbone-from policy without it)")
+                        "out after the attention layers; MOSAIC's concat_demo_act, set in the thesis author's run "
+                        "scripts), not only what the attention carries into the agent's (a new network: not with "
+                        "an --init-from or --backbone-from policy without it)")
     p.add_argument("--epochs", type=positive(int), default=10, help="passes over the training samples")
     p.add_argument("--lr", type=positive(float), default=t.lr, help="AdamW peak learning rate")
     p.add_argument("--batch-demos", type=positive(int), default=t.demos_per_batch,

@@ -39,10 +39,12 @@ class PolicyConfig:
     their tokens related by `layers` self-attention layers, the agent tokens read out flattened
     into the control embedding; per control module an MLP to a mixture of `mixtures` discretised
     logistics per action dimension. The policy acts every `action_repeat` control steps. With
-    `demo_in_control` the demonstration's last frame, read out after the attention layers as the
-    agent frame is, is concatenated to the control embedding (MOSAIC's `concat_demo_act`, which
-    the thesis' runs set), so the control modules see the demonstration directly as well as
-    through the attention."""
+    `demo_in_control` the demonstration's last frame's tokens after the attention layers, projected
+    as the agent's are and read out by a linear map of their own, are concatenated to the control
+    embedding, so the control modules see the demonstration directly as well as through the
+    attention: MOSAIC's `concat_demo_act` (its VideoImitation takes the last frame's embedding
+    unless `demo_mean`), which the thesis author's MOSAIC run scripts (Multi-Task-LFD-Framework)
+    set."""
 
     variant: str = "mosaic-cod"
     image_size: int = 128
