@@ -78,6 +78,19 @@ def tiny_batch(n=4, per_demo=2, seed=0):
             "actions": torch.rand(n, 7, generator=g) * 2 - 1}
 
 
+def fitted_losses(net, batch, steps=40) -> list[float]:
+    """The behaviour-cloning loss of each of `steps` Adam steps (lr 3e-3) of `net` on `batch`."""
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
+    losses = []
+    for _ in range(steps):
+        loss = net.loss(batch)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(loss.item())
+    return losses
+
+
 @pytest.mark.parametrize("variant", VARIANTS)
 def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     """(-gt-bb variants have the network of their base; only their boxes' source differs.)"""
@@ -87,14 +100,7 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     torch.manual_seed(0)
     net = PolicyNet(PolicyConfig(variant=variant, **TINY_POLICY))
     batch = tiny_batch()
-    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
-    losses = []
-    for _ in range(40):
-        loss = net.loss(batch)
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
-        losses.append(loss.item())
+    losses = fitted_losses(net, batch)
     assert losses[-1] < 0.9 * losses[0]
     tokens = net.backbone.demo_tokens(batch["demos"][:1])
     assert tokens.shape == (1, 2 * 1, 16)  # 2 frames of (16 / 16)^2 tokens
@@ -130,15 +136,7 @@ def test_with_demo_in_control_the_last_demonstration_frame_is_read_out_beside_th
     last = bb.token_proj(tokens[:, -bb.demo_frame_tokens:])
     assert torch.allclose(z[:, e:], bb.demo_readout(last.flatten(1)), atol=1e-6)
     assert torch.equal(bb(b["images"], first_frame_changed), z)
-    net = PolicyNet(net.config)
-    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
-    losses = []
-    for _ in range(40):
-        loss = net.loss(b)
-        opt.zero_grad()
-        loss.backward()
-        opt.step()
-        losses.append(loss.item())
+    losses = fitted_losses(PolicyNet(net.config), b)
     assert losses[-1] < 0.9 * losses[0]
 
 

@@ -5,7 +5,9 @@ same place ("other object") and one of the same object to another place ("other 
 per policy, demonstration and module (reaching: the samples up to and including the expert's
 first close; placing: after it): the behaviour-cloning NLL of the expert's action, its rise over
 the "own" demonstration's, and how far the arm action (the mixture's mode, x y z) moves from the
-"own" one's, beside the mean size of the expert's x y z labels. A network that ignores its
+"own" one's, beside the mean size of the expert's x y z labels. Then each policy's gate on the
+control embedding (`ControlModule.z_gate`): near 0, what the backbone sees (image and
+demonstration) enters the control modules scaled nearly to nothing. A network that ignores its
 demonstration shows no rise and no move; one that follows it shows both for the swaps, most in the
 reaching module for "other object", and little for "own, another". Samples whose variation has
 fewer than two demonstrations, or none to swap to, are left out of the rows that need them.
@@ -104,12 +106,22 @@ def main() -> None:
     torch.set_num_threads(2)
     print("| policy | demonstration | module | samples | NLL | rise | arm move (mode x y z) | expert label size |")
     print("|---|---|---|---|---|---|---|---|")
+    gates = []
     for path in args.policy:
         net, _ = load_policy(path, args.env)
         c = net.config
         samples = load(args.data, args.env, args.cache, c.image_size, c.action_repeat, c.demo_frames, c.demo_size)
         swaps = swapped_demos(samples, np.random.default_rng(args.seed))
         print("\n".join(rows(f"`{path}` ({c.variant})", net, samples, swaps)), flush=True)
+        gates.append(f"`{path}`: {gate_line(net)}")
+    print("\nThe control embedding's gate (the factor it enters the control modules with):\n")
+    print("\n".join(f"- {line}" for line in gates))
+
+
+def gate_line(net) -> str:
+    """Each control module's learned gate on the control embedding (`ControlModule.z_gate`)."""
+    gates = [f"{name} {m.z_gate.item():+.3f}" for name, m in net.control.items() if m.z_gate is not None]
+    return ", ".join(gates) or "none (the control embedding is the module's only input)"
 
 
 if __name__ == "__main__":
