@@ -1,13 +1,15 @@
 """Does a policy use its demonstration? On agent episodes (give ones it was not trained on), every
 sample is fed a demonstration of its own variation ("own"), then another demonstration of its own
 variation ("own, another": what any change of demonstration does), one of another object to the
-same place ("other object") and one of the same object to another place ("other place"). Printed
+same place ("other object") and one of the same object to another place ("other place"); last, its
+own demonstration with the agent frame of a random sample of another episode, its proprioception
+kept ("own; another episode's frame": whether the network looks at its image at all). Printed
 per policy, demonstration and module (reaching: the samples up to and including the expert's
 first close; placing: after it): the behaviour-cloning NLL of the expert's action, its rise over
 the "own" demonstration's, and how far the arm action (the mixture's mode, x y z) moves from the
 "own" one's, beside the mean size of the expert's x y z labels. Then each policy's gate on the
-control embedding (`ControlModule.z_gate`): near 0, what the backbone sees (image and
-demonstration) enters the control modules scaled nearly to nothing. A network that ignores its
+control embedding (`ControlModule.z_gate`; the first layer's weights can make up for a small
+one: the other-frame row says whether the image reaches the actions). A network that ignores its
 demonstration shows no rise and no move; one that follows it shows both for the swaps, most in the
 reaching module for "other object", and little for "own, another". Samples whose variation has
 fewer than two demonstrations, or none to swap to, are left out of the rows that need them.
@@ -30,6 +32,7 @@ import numpy as np
 import torch
 
 SWAPS = ("own", "own, another", "other object", "other place")
+OTHER_FRAME = "own; another episode's frame"
 BATCH = 128
 
 
@@ -57,18 +60,31 @@ def swapped_demos(samples, rng: np.random.Generator) -> dict[str, np.ndarray]:
     return out
 
 
+def other_frames(samples, rng: np.random.Generator) -> np.ndarray:
+    """Per sample, a random sample of another agent episode (its frame stands in for the sample's)."""
+    picks = rng.integers(0, len(samples), len(samples))
+    for _ in range(100):  # redraw the picks that fell in the sample's own episode
+        same = samples.episode[picks] == samples.episode
+        if not same.any():
+            break
+        picks[same] = rng.integers(0, len(samples), same.sum())
+    return picks
+
+
 @torch.no_grad()
-def outputs(net, samples, demo_idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def outputs(net, samples, demo_idx: np.ndarray, frame_idx: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(per-sample NLL of the expert's action, the arm action's mode x y z) with demonstrations
-    `demo_idx`; every demonstration's tokens are computed once (not per batch as `feeds.batch_of`)."""
+    `demo_idx` and the agent frames of samples `frame_idx` (default: each sample's own); every
+    demonstration's tokens are computed once (not per batch as `feeds.batch_of`)."""
     from skills.policy import mixture
 
     image = lambda a: torch.from_numpy(a).float().div_(255)
     tokens = net.backbone.demo_tokens(image(samples.demos).permute(0, 1, 4, 2, 3).contiguous())
+    frames = np.arange(len(samples)) if frame_idx is None else frame_idx
     nll, modes = [], []
     for start in range(0, len(samples), BATCH):
         s = slice(start, start + BATCH)
-        z = net.backbone(image(samples.images[s]).permute(0, 3, 1, 2).contiguous(), tokens[demo_idx[s]])
+        z = net.backbone(image(samples.images[frames[s]]).permute(0, 3, 1, 2).contiguous(), tokens[demo_idx[s]])
         params = net.control_params(z, torch.from_numpy(np.nan_to_num(samples.boxes[s], nan=0.0)),
                                     torch.from_numpy(samples.proprio[s]), torch.from_numpy(samples.placing[s]))
         actions = torch.from_numpy(samples.actions[s])
@@ -77,16 +93,21 @@ def outputs(net, samples, demo_idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     return np.concatenate(nll), np.concatenate(modes)
 
 
-def rows(name: str, net, samples, swaps: dict[str, np.ndarray]) -> list[str]:
-    """The table rows of one policy: per module and swap, samples, NLL, its rise and the move."""
-    base_nll, base_mode = outputs(net, samples, np.maximum(swaps["own"], 0))  # -1s are left out below
+def rows(name: str, net, samples, swaps: dict[str, np.ndarray], frames: np.ndarray) -> list[str]:
+    """The table rows of one policy: per module and swap (then the own demonstration with another
+    episode's frame, `frames`), samples, NLL, its rise and the move."""
+    own = np.maximum(swaps["own"], 0)  # -1s are left out below
+    base_nll, base_mode = outputs(net, samples, own)
     label_size = np.abs(samples.actions[:, :3]).mean(1)
     out = []
-    for swap in SWAPS:
-        nll, mode = (base_nll, base_mode) if swap == "own" else outputs(net, samples, np.maximum(swaps[swap], 0))
+    for swap in SWAPS + (OTHER_FRAME,):
+        if swap == OTHER_FRAME:
+            nll, mode = outputs(net, samples, own, frames)
+        else:
+            nll, mode = (base_nll, base_mode) if swap == "own" else outputs(net, samples, np.maximum(swaps[swap], 0))
         move = np.abs(mode - base_mode).mean(1)
         for module, where in (("reaching", ~samples.placing), ("placing", samples.placing)):
-            m = where & (swaps["own"] >= 0) & (swaps[swap] >= 0)
+            m = where & (swaps["own"] >= 0) & (swaps.get(swap, swaps["own"]) >= 0)
             out.append(f"| {name} | {swap} | {module} | {m.sum()} | {nll[m].mean():.2f} | "
                        f"{nll[m].mean() - base_nll[m].mean():+.2f} | {move[m].mean():.3f} | {label_size[m].mean():.3f} |")
     return out
@@ -111,8 +132,9 @@ def main() -> None:
         net, _ = load_policy(path, args.env)
         c = net.config
         samples = load(args.data, args.env, args.cache, c.image_size, c.action_repeat, c.demo_frames, c.demo_size)
-        swaps = swapped_demos(samples, np.random.default_rng(args.seed))
-        print("\n".join(rows(f"`{path}` ({c.variant})", net, samples, swaps)), flush=True)
+        rng = np.random.default_rng(args.seed)
+        swaps, frames = swapped_demos(samples, rng), other_frames(samples, rng)
+        print("\n".join(rows(f"`{path}` ({c.variant})", net, samples, swaps, frames)), flush=True)
         gates.append(f"`{path}`: {gate_line(net)}")
     print("\nThe control embedding's gate (the factor it enters the control modules with):\n")
     print("\n".join(f"- {line}" for line in gates))
