@@ -71,20 +71,29 @@ def other_frames(samples, rng: np.random.Generator) -> np.ndarray:
     return picks
 
 
-@torch.no_grad()
-def outputs(net, samples, demo_idx: np.ndarray, frame_idx: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """(per-sample NLL of the expert's action, the arm action's mode x y z) with demonstrations
-    `demo_idx` and the agent frames of samples `frame_idx` (default: each sample's own); every
-    demonstration's tokens are computed once (not per batch as `feeds.batch_of`)."""
-    from skills.policy import mixture
+def conditions(samples, rng: np.random.Generator) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Per row name, (demonstration index, agent-frame sample index) per sample; a demonstration
+    index of -1 leaves the sample out of that row (and of every row where the own one is -1)."""
+    swaps = swapped_demos(samples, rng)
+    own_frames = np.arange(len(samples))
+    return {**{swap: (idx, own_frames) for swap, idx in swaps.items()},
+            OTHER_FRAME: (swaps["own"], other_frames(samples, rng))}
 
-    image = lambda a: torch.from_numpy(a).float().div_(255)
-    tokens = net.backbone.demo_tokens(image(samples.demos).permute(0, 1, 4, 2, 3).contiguous())
-    frames = np.arange(len(samples)) if frame_idx is None else frame_idx
+
+@torch.no_grad()
+def outputs(net, samples, tokens: torch.Tensor, demo_idx: np.ndarray,
+            frame_idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(per-sample NLL of the expert's action, the arm action's mode x y z) with the demonstrations
+    `demo_idx` of `tokens` (every demonstration's, computed once) and the agent frames of samples
+    `frame_idx`; a -1 index gives a value the rows leave out."""
+    from skills.policy import mixture
+    from skills.policy.occp.feeds import channels_first
+
+    demo_idx = np.maximum(demo_idx, 0)
     nll, modes = [], []
     for start in range(0, len(samples), BATCH):
         s = slice(start, start + BATCH)
-        z = net.backbone(image(samples.images[frames[s]]).permute(0, 3, 1, 2).contiguous(), tokens[demo_idx[s]])
+        z = net.backbone(channels_first(samples.images[frame_idx[s]]), tokens[demo_idx[s]])
         params = net.control_params(z, torch.from_numpy(np.nan_to_num(samples.boxes[s], nan=0.0)),
                                     torch.from_numpy(samples.proprio[s]), torch.from_numpy(samples.placing[s]))
         actions = torch.from_numpy(samples.actions[s])
@@ -93,22 +102,22 @@ def outputs(net, samples, demo_idx: np.ndarray, frame_idx: np.ndarray | None = N
     return np.concatenate(nll), np.concatenate(modes)
 
 
-def rows(name: str, net, samples, swaps: dict[str, np.ndarray], frames: np.ndarray) -> list[str]:
-    """The table rows of one policy: per module and swap (then the own demonstration with another
-    episode's frame, `frames`), samples, NLL, its rise and the move."""
-    own = np.maximum(swaps["own"], 0)  # -1s are left out below
-    base_nll, base_mode = outputs(net, samples, own)
+def rows(name: str, net, samples, conds: dict[str, tuple[np.ndarray, np.ndarray]]) -> list[str]:
+    """The table rows of one policy: per condition and module, samples, NLL, its rise over the
+    own demonstration's and the arm action's move."""
+    from skills.policy.occp.feeds import channels_first
+
+    with torch.no_grad():
+        tokens = net.backbone.demo_tokens(channels_first(samples.demos))
+    base_nll, base_mode = outputs(net, samples, tokens, *conds["own"])
     label_size = np.abs(samples.actions[:, :3]).mean(1)
     out = []
-    for swap in SWAPS + (OTHER_FRAME,):
-        if swap == OTHER_FRAME:
-            nll, mode = outputs(net, samples, own, frames)
-        else:
-            nll, mode = (base_nll, base_mode) if swap == "own" else outputs(net, samples, np.maximum(swaps[swap], 0))
+    for cond, (demo_idx, frame_idx) in conds.items():
+        nll, mode = (base_nll, base_mode) if cond == "own" else outputs(net, samples, tokens, demo_idx, frame_idx)
         move = np.abs(mode - base_mode).mean(1)
         for module, where in (("reaching", ~samples.placing), ("placing", samples.placing)):
-            m = where & (swaps["own"] >= 0) & (swaps.get(swap, swaps["own"]) >= 0)
-            out.append(f"| {name} | {swap} | {module} | {m.sum()} | {nll[m].mean():.2f} | "
+            m = where & (conds["own"][0] >= 0) & (demo_idx >= 0)
+            out.append(f"| {name} | {cond} | {module} | {m.sum()} | {nll[m].mean():.2f} | "
                        f"{nll[m].mean() - base_nll[m].mean():+.2f} | {move[m].mean():.3f} | {label_size[m].mean():.3f} |")
     return out
 
@@ -127,14 +136,15 @@ def main() -> None:
     torch.set_num_threads(2)
     print("| policy | demonstration | module | samples | NLL | rise | arm move (mode x y z) | expert label size |")
     print("|---|---|---|---|---|---|---|---|")
-    gates = []
+    gates, loaded = [], {}  # loaded: (samples, conditions) per frame settings, shared by the policies with them
     for path in args.policy:
         net, _ = load_policy(path, args.env)
         c = net.config
-        samples = load(args.data, args.env, args.cache, c.image_size, c.action_repeat, c.demo_frames, c.demo_size)
-        rng = np.random.default_rng(args.seed)
-        swaps, frames = swapped_demos(samples, rng), other_frames(samples, rng)
-        print("\n".join(rows(f"`{path}` ({c.variant})", net, samples, swaps, frames)), flush=True)
+        settings = (c.image_size, c.action_repeat, c.demo_frames, c.demo_size)
+        if settings not in loaded:
+            samples = load(args.data, args.env, args.cache, *settings)
+            loaded[settings] = samples, conditions(samples, np.random.default_rng(args.seed))
+        print("\n".join(rows(f"`{path}` ({c.variant})", net, *loaded[settings])), flush=True)
         gates.append(f"`{path}`: {gate_line(net)}")
     print("\nThe control embedding's gate (the factor it enters the control modules with):\n")
     print("\n".join(f"- {line}" for line in gates))

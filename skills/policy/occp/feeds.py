@@ -21,15 +21,19 @@ import torch
 from skills.demo_groups import make_groups
 
 
+def channels_first(pixels: np.ndarray) -> torch.Tensor:
+    """uint8 frames (..., S, S, 3) -> float (..., 3, S, S) in [0, 1], contiguous (a channels-last
+    batch of 3 crashes torch 2.14's CPU convolution backward)."""
+    return torch.from_numpy(pixels).float().div_(255).movedim(-1, -3).contiguous()
+
+
 def batch_of(steps, groups, boxes: np.ndarray) -> dict:
     """The tensors `PolicyNet.loss` takes, for `groups`; `boxes` (N, 2, 4) are the inputs the
     variant sees (ground truth or detector), NaN (out of view, not detected) as 0. `episode`,
     `step` and `group` (the index of a sample's group) are what the auxiliary losses pair by."""
     idx = np.concatenate([g for _, g in groups])
-    image = lambda a: torch.from_numpy(a).float().div_(255)
-    # contiguous: a channels-last batch of 3 crashes torch 2.14's CPU convolution backward
-    return {"images": image(steps.images[idx]).permute(0, 3, 1, 2).contiguous(),
-            "demos": image(steps.demos[[d for d, _ in groups]]).permute(0, 1, 4, 2, 3).contiguous(),
+    return {"images": channels_first(steps.images[idx]),
+            "demos": channels_first(steps.demos[[d for d, _ in groups]]),
             "per_demo": torch.tensor([len(g) for _, g in groups]),
             "boxes": torch.from_numpy(np.nan_to_num(boxes[idx], nan=0.0)),
             "proprio": torch.from_numpy(steps.proprio[idx]),

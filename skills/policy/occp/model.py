@@ -134,7 +134,8 @@ class PolicyNet(nn.Module):
         return self.control_params(self.backbone(images, demo_tokens), boxes, proprio, placing)
 
     def control_params(self, z, boxes=None, proprio=None, placing=None) -> torch.Tensor:
-        """The mixture parameters from control embeddings z (B, `control_dim`): what `forward` gives after the backbone."""
+        """The mixture parameters from control embeddings z (B, `control_dim`): what `forward`
+        gives after the backbone."""
         out = {name: self.control[name](z, *extra) for name, extra in self._extras(boxes, proprio).items()}
         if "control" in out:
             return out["control"]
