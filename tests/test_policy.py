@@ -108,6 +108,37 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     assert params.shape == (1, 7, 3 * 3)
 
 
+def test_only_mosaic_defaults_to_a_batch_norm_and_configurations_saved_before_the_option_have_a_layer_norm():
+    from skills.policy.occp.config import VARIANTS, PolicyConfig, default_embedding_norm
+
+    assert [v for v in VARIANTS if default_embedding_norm(v) == "batch"] == ["mosaic"]
+    old = {k: v for k, v in PolicyConfig(variant="mosaic").to_dict().items() if k != "embedding_norm"}
+    assert PolicyConfig(**old).embedding_norm == "layer"
+    with pytest.raises(ValueError, match="unknown embedding norm 'group'"):
+        PolicyConfig(embedding_norm="group")
+
+
+def test_a_batch_normed_embedding_trains_and_at_test_each_sample_is_its_own_batch():
+    """With embedding_norm "batch": a few steps lower the loss (a one-sample training batch too,
+    by the running statistics), and in eval mode a batch's outputs are each sample's alone."""
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    net = PolicyNet(PolicyConfig(variant="mosaic", embedding_norm="batch", **TINY_POLICY))
+    b = tiny_batch()
+    losses = fitted_losses(net, b)
+    assert losses[-1] < 0.9 * losses[0]
+    tokens = net.backbone.demo_tokens(b["demos"]).repeat_interleave(b["per_demo"], dim=0)
+    assert torch.isfinite(net.backbone(b["images"][:1], tokens[:1])).all()  # training mode, one sample
+    net.eval()
+    with torch.no_grad():
+        together = net.backbone(b["images"], tokens)
+        alone = torch.cat([net.backbone(b["images"][i:i + 1], tokens[i:i + 1]) for i in range(len(tokens))])
+    assert torch.allclose(together, alone, atol=1e-5)
+    assert together.std(0).mean() > 0.1  # not one embedding for every sample
+
+
 @pytest.mark.parametrize("variant", ["mosaic-p", "mosaic-cod-p"])
 def test_with_demo_in_control_the_last_demonstration_frame_is_read_out_beside_the_agent_frame(variant):
     """The control embedding is [agent read-out, last demonstration frame's read-out], both after
@@ -140,17 +171,21 @@ def test_with_demo_in_control_the_last_demonstration_frame_is_read_out_beside_th
     assert losses[-1] < 0.9 * losses[0]
 
 
-@pytest.mark.parametrize("demo_in_control", [False, True])
-def test_a_saved_policy_loads_with_the_weights_and_input_statistics_it_was_saved_with(tmp_path, demo_in_control):
-    """save_policy / load_policy: the loaded network (its control modules' input statistics
-    included) gives bit for bit the outputs of the one in memory."""
+@pytest.mark.parametrize("demo_in_control, embedding_norm", [(False, "layer"), (True, "layer"), (True, "batch")])
+def test_a_saved_policy_loads_with_the_weights_and_input_statistics_it_was_saved_with(tmp_path, demo_in_control,
+                                                                                        embedding_norm):
+    """save_policy / load_policy: the loaded network (its control modules' input statistics and a
+    BatchNorm's running statistics included) gives bit for bit the outputs of the one in memory."""
     from skills.policy.occp.checkpoint import load_policy, save_policy
     from skills.policy.occp.config import PolicyConfig
     from skills.policy.occp.model import PolicyNet
 
     torch.manual_seed(0)
-    net = PolicyNet(PolicyConfig(variant="mosaic-cod-p", demo_in_control=demo_in_control, **TINY_POLICY)).eval()
+    net = PolicyNet(PolicyConfig(variant="mosaic-cod-p", demo_in_control=demo_in_control,
+                                 embedding_norm=embedding_norm, **TINY_POLICY))
     b = tiny_batch()
+    fitted_losses(net, b)  # moves a BatchNorm's running statistics off their start
+    net.eval()
     net.standardise_inputs(b["boxes"] * 3 + 1, b["proprio"] * 2 - 1)  # statistics that are not identity
     save_policy(net, tmp_path / "p", {"env": "pick-place"})
     loaded, config = load_policy(tmp_path / "p", "pick-place")
@@ -445,7 +480,10 @@ def test_eval_skill_bad_input_is_one_line_before_any_simulation(tmp_path, capsys
     assert err.count("\n") == 1 and message in err
 
 
-def test_demo_in_control_from_a_policy_without_it_is_refused_before_any_rendering(tmp_path, capsys):
+@pytest.mark.parametrize("option, message", [
+    (["--demo-in-control"], "is a network without the demonstration's embedding"),
+    (["--embedding-norm", "batch"], "has a layer norm")])
+def test_a_network_option_the_start_policy_lacks_is_refused_before_any_rendering(tmp_path, capsys, option, message):
     from skills.policy.occp.checkpoint import save_policy
     from skills.policy.occp.config import PolicyConfig
     from skills.policy.occp.model import PolicyNet
@@ -456,11 +494,11 @@ def test_demo_in_control_from_a_policy_without_it_is_refused_before_any_renderin
     save_policy(PolicyNet(PolicyConfig(variant="mosaic-p", **TINY_POLICY)), tmp_path / "start", {"env": "blocks"})
     capsys.readouterr()
     for start in ("--init-from", "--backbone-from"):
-        assert main(["train-policy", "--env", "blocks", "--variant", "mosaic-p", "--demo-in-control", start,
+        assert main(["train-policy", "--env", "blocks", "--variant", "mosaic-p", *option, start,
                      str(tmp_path / "start"), "--data", str(data), "--out", str(tmp_path / "p"),
                      "--cache", str(tmp_path / "cache")]) == 2
         err = capsys.readouterr().err
-        assert err.count("\n") == 1 and "is a network without the demonstration's embedding" in err
+        assert err.count("\n") == 1 and message in err
     assert not (tmp_path / "cache").exists() and not (tmp_path / "p").exists()
 
 

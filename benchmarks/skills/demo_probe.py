@@ -9,7 +9,10 @@ first close; placing: after it): the behaviour-cloning NLL of the expert's actio
 the "own" demonstration's, and how far the arm action (the mixture's mode, x y z) moves from the
 "own" one's, beside the mean size of the expert's x y z labels. Then each policy's gate on the
 control embedding (`ControlModule.z_gate`; the first layer's weights can make up for a small
-one: the other-frame row says whether the image reaches the actions). A network that ignores its
+one: the other-frame row says whether the image reaches the actions) and how much its control
+embedding varies across the samples, beside a fresh network's of the same configuration (a
+spread near 0: the backbone gives one embedding whatever it is fed, a collapse no input can
+undo). A network that ignores its
 demonstration shows no rise and no move; one that follows it shows both for the swaps, most in the
 reaching module for "other object", and little for "own, another". Samples whose variation has
 fewer than two demonstrations, or none to swap to, are left out of the rows that need them.
@@ -34,6 +37,7 @@ import torch
 SWAPS = ("own", "own, another", "other object", "other place")
 OTHER_FRAME = "own; another episode's frame"
 BATCH = 128
+SPREAD_SAMPLES = 256
 
 
 def swapped_demos(samples, rng: np.random.Generator) -> dict[str, np.ndarray]:
@@ -144,9 +148,12 @@ def main() -> None:
         if settings not in loaded:
             samples = load(args.data, args.env, args.cache, *settings)
             loaded[settings] = samples, conditions(samples, np.random.default_rng(args.seed))
-        print("\n".join(rows(f"`{path}` ({c.variant})", net, *loaded[settings])), flush=True)
-        gates.append(f"`{path}`: {gate_line(net)}")
-    print("\nThe control embedding's gate (the factor it enters the control modules with):\n")
+        samples, conds = loaded[settings]
+        print("\n".join(rows(f"`{path}` ({c.variant})", net, samples, conds)), flush=True)
+        spread, fresh = embedding_spread(net, samples, conds["own"][0], args.seed)
+        gates.append(f"`{path}`: gate {gate_line(net)}; embedding spread {spread:.3f} (fresh network: {fresh:.3f})")
+    print("\nThe control embedding's gate (the factor it enters the control modules with) and its spread across "
+          "the samples (per feature the standard deviation over samples, averaged, over the root mean square):\n")
     print("\n".join(f"- {line}" for line in gates))
 
 
@@ -154,6 +161,24 @@ def gate_line(net) -> str:
     """Each control module's learned gate on the control embedding (`ControlModule.z_gate`)."""
     gates = [f"{name} {m.z_gate.item():+.3f}" for name, m in net.control.items() if m.z_gate is not None]
     return ", ".join(gates) or "none (the control embedding is the module's only input)"
+
+
+@torch.no_grad()
+def embedding_spread(net, samples, demo_idx: np.ndarray, seed: int) -> tuple[float, float]:
+    """(the control embedding's spread across up to SPREAD_SAMPLES samples, each with its
+    demonstration `demo_idx`, the same for a fresh network of `net`'s configuration seeded with
+    `seed`): per feature the standard deviation over samples, averaged, over the root mean square."""
+    from skills.policy.occp.feeds import channels_first
+    from skills.policy.occp.model import PolicyNet
+
+    pick = np.random.default_rng(seed).permutation(np.flatnonzero(demo_idx >= 0))[:SPREAD_SAMPLES]
+    images, demos = channels_first(samples.images[pick]), channels_first(samples.demos[demo_idx[pick]])
+    torch.manual_seed(seed)
+    spreads = []
+    for model in (net, PolicyNet(net.config).eval()):
+        z = model.backbone(images, model.backbone.demo_tokens(demos))
+        spreads.append((z.std(0).mean() / z.pow(2).mean().sqrt()).item())
+    return spreads[0], spreads[1]
 
 
 if __name__ == "__main__":

@@ -9,7 +9,7 @@ from tamp.exitcodes import SUCCESS
 
 
 def add_parser(sub) -> None:
-    from skills.policy.occp.config import PLACE_BOX_RULES, VARIANTS, PolicyConfig, PolicyTrainConfig
+    from skills.policy.occp.config import EMBEDDING_NORMS, PLACE_BOX_RULES, VARIANTS, PolicyConfig, PolicyTrainConfig
     from skills.sim import ENVS
 
     d, t = PolicyConfig(), PolicyTrainConfig()
@@ -40,6 +40,11 @@ def add_parser(sub) -> None:
                         "out after the attention layers; MOSAIC's concat_demo_act, set in the thesis author's run "
                         "scripts), not only what the attention carries into the agent's (a new network: not with "
                         "an --init-from or --backbone-from policy without it)")
+    p.add_argument("--embedding-norm", choices=EMBEDDING_NORMS,
+                   help="normalise the control embedding per sample (layer) or per feature over the batch "
+                        "(batch; running statistics at test) (default: batch for mosaic, whose embedding is its "
+                        "control module's only input and collapsed to one vector with a LayerNorm, else layer; "
+                        "with --init-from or --backbone-from, that policy's)")
     p.add_argument("--epochs", type=positive(int), default=10, help="passes over the training samples")
     p.add_argument("--lr", type=positive(float), default=t.lr, help="AdamW peak learning rate")
     p.add_argument("--batch-demos", type=positive(int), default=t.demos_per_batch,
@@ -86,12 +91,13 @@ def run(args) -> int:
     from perception.cod.data import check_datasets
     from skills.policy.occp import data
     from skills.policy.occp.checkpoint import load_policy
-    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
+    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig, default_embedding_norm
     from skills.policy.occp.train import train
     from tamp import __version__
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat,
-                             demo_in_control=args.demo_in_control)
+                             demo_in_control=args.demo_in_control,
+                             embedding_norm=args.embedding_norm or default_embedding_norm(args.variant))
     holdout = holdout_variations(args.env, args.holdout_variations)
     if args.modules and (args.inverse_weight or args.contrastive_weight):
         raise UsageError("--inverse-weight / --contrastive-weight train the backbone: not with --modules")
@@ -117,6 +123,9 @@ def run(args) -> int:
     if args.demo_in_control and not model_cfg.demo_in_control:
         source = args.init_from if start is not None else args.backbone_from
         raise UsageError(f"--demo-in-control: {source} is a network without the demonstration's embedding")
+    if args.embedding_norm not in (None, model_cfg.embedding_norm):
+        source = args.init_from if start is not None else args.backbone_from
+        raise UsageError(f"--embedding-norm {args.embedding_norm}: {source} has a {model_cfg.embedding_norm} norm")
     modules = list(dict.fromkeys(m for m in args.modules.split(",") if m))
     if modules and start is None and backbone is None:
         raise UsageError("--modules trains some modules on a trained backbone: give --init-from or --backbone-from DIR")

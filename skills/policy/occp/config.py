@@ -25,11 +25,22 @@ def parse_variant(name: str) -> tuple[str, bool, bool]:
     return rest, gt_boxes, proprio
 
 
+def default_embedding_norm(variant: str) -> str:
+    """The embedding norm a new network of `variant` gets: "batch" where the control embedding is
+    the control module's only input (`mosaic`: trained with a LayerNorm, its embedding's spread
+    over samples fell from 0.27 to 0.003 and its actions ignored every input; with a BatchNorm it
+    stayed varied and its actions followed its image: benchmarks/skills/README.md), "layer" where
+    boxes or proprioception enter beside it (the shipped policies)."""
+    base, _, proprio = parse_variant(variant)
+    return "batch" if base == "mosaic" and not proprio else "layer"
+
+
 VARIANTS = tuple(b + g + p for b in BASES for g in ("", "-gt-bb") for p in ("", "-p")
                  if not (b == "mosaic" and g))
 # how a detector-fed policy's place box is chosen (skills.policy.occp.boxes), in training and at test;
 # "truth" (the simulator's place box) only at test, as a diagnosis
 PLACE_BOX_RULES = ("each-step", "held")
+EMBEDDING_NORMS = ("layer", "batch")  # how the control embedding is normalised (PolicyConfig.embedding_norm)
 TEST_PLACE_BOX_RULES = PLACE_BOX_RULES + ("truth",)
 
 
@@ -44,7 +55,10 @@ class PolicyConfig:
     embedding, so the control modules see the demonstration directly as well as through the
     attention: MOSAIC's `concat_demo_act` (its VideoImitation takes the last frame's embedding
     unless `demo_mean`), which the thesis author's MOSAIC run scripts (Multi-Task-LFD-Framework)
-    set."""
+    set. `embedding_norm` normalises the control embedding per sample ("layer", a LayerNorm) or
+    per feature over the batch ("batch", a BatchNorm: running statistics at test): with a
+    LayerNorm, `mosaic`'s embedding, its control module's only input, collapsed to one vector
+    for every input in training (`default_embedding_norm`)."""
 
     variant: str = "mosaic-cod"
     image_size: int = 128
@@ -59,9 +73,12 @@ class PolicyConfig:
     bins: int = 256
     action_repeat: int = 4
     demo_in_control: bool = False
+    embedding_norm: str = "layer"  # the configurations saved before it existed had a LayerNorm
 
     def __post_init__(self):
         parse_variant(self.variant)
+        if self.embedding_norm not in EMBEDDING_NORMS:
+            raise ValueError(f"unknown embedding norm {self.embedding_norm!r}: one of {', '.join(EMBEDDING_NORMS)}")
 
     @property
     def base(self) -> str:

@@ -4,8 +4,9 @@ One residual encoder turns agent frames (stride 16: 8 x 8 tokens at 128 px) and 
 frames (4 x 4 tokens each at 64 px) into tokens; learned position (and frame) embeddings; `layers`
 pre-norm self-attention layers relate all of them; the control embedding z is a linear map of the
 agent tokens, each first projected to `SPATIAL_DIM` channels, flattened in image order (a mean over
-tokens would discard where things are, which is what reaching needs); with `demo_in_control` the
-last demonstration frame's tokens, read out the same way, are concatenated to it (MOSAIC's
+tokens would discard where things are, which is what reaching needs), and normalised
+(`PolicyConfig.embedding_norm`); with `demo_in_control` the last demonstration frame's tokens,
+read out the same way, are concatenated to it (MOSAIC's
 `concat_demo_act`). A control module is an MLP from [z, box, proprioception] (as the variant has
 them) to the parameters of a discretised logistic mixture per action dimension (`skills.policy.mixture`).
 The demonstration's tokens are computed once per skill (`demo_tokens`) and reused every step.
@@ -41,6 +42,22 @@ class FrameEncoder(nn.Module):
         return self.net((x - self.mean) / self.std).flatten(2).transpose(1, 2)
 
 
+class BatchEmbeddingNorm(nn.BatchNorm1d):
+    """A BatchNorm of the control embedding's features; a training batch of one sample (no spread
+    to take) is normalised by the running statistics, as at test."""
+
+    def forward(self, x):
+        if self.training and len(x) == 1:
+            return nn.functional.batch_norm(x, self.running_mean, self.running_var, self.weight, self.bias,
+                                            False, 0.0, self.eps)
+        return super().forward(x)
+
+
+def embedding_norm(c: PolicyConfig) -> nn.Module:
+    """The control embedding's normalisation (`PolicyConfig.embedding_norm`)."""
+    return nn.LayerNorm(c.embedding) if c.embedding_norm == "layer" else BatchEmbeddingNorm(c.embedding)
+
+
 class ControlBackbone(nn.Module):
     """Agent frame + demonstration tokens -> control embedding z (B, `PolicyConfig.control_dim`)."""
 
@@ -55,9 +72,9 @@ class ControlBackbone(nn.Module):
         self.attention = nn.TransformerEncoder(layer, c.layers, enable_nested_tensor=False)
         self.token_proj = nn.Linear(e, SPATIAL_DIM)
         self.readout = nn.Linear(self.agent_tokens * SPATIAL_DIM, e)
-        self.out_norm = nn.LayerNorm(e)
+        self.out_norm = embedding_norm(c)
         self.demo_frame_tokens = (c.demo_size // STRIDE) ** 2
-        self.demo_readout = (nn.Sequential(nn.Linear(self.demo_frame_tokens * SPATIAL_DIM, e), nn.LayerNorm(e))
+        self.demo_readout = (nn.Sequential(nn.Linear(self.demo_frame_tokens * SPATIAL_DIM, e), embedding_norm(c))
                              if c.demo_in_control else None)
 
     def demo_tokens(self, clips: torch.Tensor) -> torch.Tensor:
