@@ -108,12 +108,20 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     assert params.shape == (1, 7, 3 * 3)
 
 
-def test_only_mosaic_defaults_to_a_batch_norm_and_configurations_saved_before_the_option_have_a_layer_norm():
-    from skills.policy.occp.config import VARIANTS, PolicyConfig, default_embedding_norm
+def test_only_mosaic_defaults_to_a_batch_norm_and_a_checkpoint_saved_before_the_option_loads_a_layer_norm(tmp_path):
+    import json
 
-    assert [v for v in VARIANTS if default_embedding_norm(v) == "batch"] == ["mosaic"]
-    old = {k: v for k, v in PolicyConfig(variant="mosaic").to_dict().items() if k != "embedding_norm"}
-    assert PolicyConfig(**old).embedding_norm == "layer"
+    from skills.policy.occp.checkpoint import load_policy, save_policy
+    from skills.policy.occp.config import VARIANTS, PolicyConfig
+    from skills.policy.occp.model import BatchEmbeddingNorm, PolicyNet
+
+    assert [v for v in VARIANTS if PolicyConfig(variant=v).embedding_norm == "batch"] == ["mosaic"]
+    assert isinstance(PolicyNet(PolicyConfig(variant="mosaic", **TINY_POLICY)).backbone.out_norm, BatchEmbeddingNorm)
+    save_policy(PolicyNet(PolicyConfig(variant="mosaic", embedding_norm="layer", **TINY_POLICY)), tmp_path, {})
+    config = json.loads((tmp_path / "config.json").read_text())
+    del config["model"]["embedding_norm"]
+    (tmp_path / "config.json").write_text(json.dumps(config))
+    assert isinstance(load_policy(tmp_path)[0].backbone.out_norm, torch.nn.LayerNorm)
     with pytest.raises(ValueError, match="unknown embedding norm 'group'"):
         PolicyConfig(embedding_norm="group")
 
@@ -130,8 +138,12 @@ def test_a_batch_normed_embedding_trains_and_at_test_each_sample_is_its_own_batc
     losses = fitted_losses(net, b)
     assert losses[-1] < 0.9 * losses[0]
     tokens = net.backbone.demo_tokens(b["demos"]).repeat_interleave(b["per_demo"], dim=0)
-    assert torch.isfinite(net.backbone(b["images"][:1], tokens[:1])).all()  # training mode, one sample
+    norm = net.backbone.out_norm
+    running = norm.running_mean.clone()
+    one = net.backbone(b["images"][:1], tokens[:1])  # training mode, one sample: the running statistics
+    assert torch.equal(norm.running_mean, running)
     net.eval()
+    assert torch.allclose(one, net.backbone(b["images"][:1], tokens[:1]), atol=1e-6)
     with torch.no_grad():
         together = net.backbone(b["images"], tokens)
         alone = torch.cat([net.backbone(b["images"][i:i + 1], tokens[i:i + 1]) for i in range(len(tokens))])
@@ -478,6 +490,26 @@ def test_eval_skill_bad_input_is_one_line_before_any_simulation(tmp_path, capsys
     assert main(["eval-skill", *[a.replace("{tmp}", str(tmp_path)) for a in argv]]) == code
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err
+
+
+def test_resuming_into_a_folder_of_another_network_is_refused_before_any_rendering(tmp_path, capsys):
+    """A `mosaic` run saved with a layer norm (the default before --embedding-norm) is not resumed
+    as the batch-normed network `mosaic` now gets: one line, exit 2, the folder untouched."""
+    from skills.policy.occp.checkpoint import save_policy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+    from tamp.cli import main
+
+    data = tmp_path / "d.hdf5"
+    assert main(["collect", "--episodes", "1", "--no-render", "--out", str(data)]) == 0
+    save_policy(PolicyNet(PolicyConfig(variant="mosaic", embedding_norm="layer")), tmp_path / "p", {"env": "blocks"})
+    before = (tmp_path / "p" / "config.json").read_text()
+    capsys.readouterr()
+    assert main(["train-policy", "--env", "blocks", "--variant", "mosaic", "--data", str(data), "--out",
+                 str(tmp_path / "p"), "--cache", str(tmp_path / "cache")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "holds a network with embedding_norm 'layer', not 'batch'" in err
+    assert (tmp_path / "p" / "config.json").read_text() == before and not (tmp_path / "cache").exists()
 
 
 @pytest.mark.parametrize("option, message", [

@@ -11,10 +11,11 @@ the "own" demonstration's, and how far the arm action (the mixture's mode, x y z
 control embedding (`ControlModule.z_gate`; the first layer's weights can make up for a small
 one: the other-frame row says whether the image reaches the actions) and how much its control
 embedding varies across the samples, beside a fresh network's of the same configuration (a
-spread near 0: the backbone gives one embedding whatever it is fed, a collapse no input can
-undo). A network that ignores its
-demonstration shows no rise and no move; one that follows it shows both for the swaps, most in the
-reaching module for "other object", and little for "own, another". Samples whose variation has
+spread near 0: the backbone gives one embedding whatever it is fed; a batch norm keeps each
+feature's spread over a training batch at its learned scale, so for it the figure says less and
+the other-frame row more). A network that ignores its demonstration shows no rise and no move;
+one that follows it shows both for the swaps, most in the reaching module for "other object",
+and little for "own, another". Samples whose variation has
 fewer than two demonstrations, or none to swap to, are left out of the rows that need them.
 
 Box-fed variants get the samples' ground-truth boxes in every condition (not the detector's, which
@@ -172,11 +173,12 @@ def embedding_spread(net, samples, demo_idx: np.ndarray, seed: int) -> tuple[flo
     from skills.policy.occp.model import PolicyNet
 
     pick = np.random.default_rng(seed).permutation(np.flatnonzero(demo_idx >= 0))[:SPREAD_SAMPLES]
-    images, demos = channels_first(samples.images[pick]), channels_first(samples.demos[demo_idx[pick]])
+    demos, per_sample = np.unique(demo_idx[pick], return_inverse=True)
+    images, clips = channels_first(samples.images[pick]), channels_first(samples.demos[demos])
     torch.manual_seed(seed)
     spreads = []
-    for model in (net, PolicyNet(net.config).eval()):
-        z = model.backbone(images, model.backbone.demo_tokens(demos))
+    for model in (net, PolicyNet(net.config)):  # the fresh one in training mode: a batch norm normalises as in training
+        z = model.backbone(images, model.backbone.demo_tokens(clips)[per_sample])
         spreads.append((z.std(0).mean() / z.pow(2).mean().sqrt()).item())
     return spreads[0], spreads[1]
 

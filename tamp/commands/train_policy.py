@@ -91,13 +91,13 @@ def run(args) -> int:
     from perception.cod.data import check_datasets
     from skills.policy.occp import data
     from skills.policy.occp.checkpoint import load_policy
-    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig, default_embedding_norm
+    from skills.policy.occp.config import PolicyConfig, PolicyTrainConfig
     from skills.policy.occp.train import train
     from tamp import __version__
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat,
                              demo_in_control=args.demo_in_control,
-                             embedding_norm=args.embedding_norm or default_embedding_norm(args.variant))
+                             embedding_norm=args.embedding_norm)
     holdout = holdout_variations(args.env, args.holdout_variations)
     if args.modules and (args.inverse_weight or args.contrastive_weight):
         raise UsageError("--inverse-weight / --contrastive-weight train the backbone: not with --modules")
@@ -153,6 +153,8 @@ def run(args) -> int:
         if theirs != ours:
             raise UsageError(f"--cod {args.cod}: image size, demonstration frames and size {theirs}, "
                              f"the policy's {ours}")
+    if not args.no_resume:
+        check_same_network(args.out, model_cfg)
     apply_verbose(args)
     episodes = check_datasets(args.data, args.env)
     with tqdm(total=episodes, desc="frames (rendered or cached)", unit="episode") as bar:
@@ -198,3 +200,18 @@ def run(args) -> int:
           f"model in {args.out}")
     return SUCCESS
 
+
+def check_same_network(out: Path, model_cfg) -> None:
+    """UsageError where OUT already holds a policy of another network than `model_cfg` (its
+    training state would not fit, or fit the wrong network): checked before any rendering. An
+    unreadable OUT/config.json is left to the training state's own checks."""
+    import json
+
+    try:
+        theirs = {"embedding_norm": "layer", **json.loads((out / "config.json").read_text())["model"]}
+    except (OSError, ValueError, KeyError, TypeError):
+        return
+    for key, ours in model_cfg.to_dict().items():
+        if theirs.get(key) != ours:
+            raise UsageError(f"--out {out}: holds a network with {key} {theirs.get(key)!r}, not {ours!r}: the same "
+                             "options resume it, --no-resume starts afresh")

@@ -27,7 +27,7 @@ def load_policy(path: str | Path, env: str | None = None):
     if env is not None and config.get("env") != env:
         raise CheckpointError(f"a policy trained on {config.get('env')!r}, not {env!r}", str(path))
     try:
-        model = PolicyNet(PolicyConfig(**config["model"]))
+        model = PolicyNet(PolicyConfig(**{"embedding_norm": "layer", **config["model"]}))  # layer: before the field
     except (KeyError, TypeError, ValueError) as e:
         raise CheckpointError(f"bad model section in config.json: {e}", str(Path(path) / "config.json"))
     return load_weights(model, path), config

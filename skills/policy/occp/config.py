@@ -58,7 +58,8 @@ class PolicyConfig:
     set. `embedding_norm` normalises the control embedding per sample ("layer", a LayerNorm) or
     per feature over the batch ("batch", a BatchNorm: running statistics at test): with a
     LayerNorm, `mosaic`'s embedding, its control module's only input, collapsed to one vector
-    for every input in training (`default_embedding_norm`)."""
+    for every input in training (`default_embedding_norm`, the default). A configuration saved
+    before the field existed had a LayerNorm (`checkpoint.load_policy` reads it so)."""
 
     variant: str = "mosaic-cod"
     image_size: int = 128
@@ -73,10 +74,12 @@ class PolicyConfig:
     bins: int = 256
     action_repeat: int = 4
     demo_in_control: bool = False
-    embedding_norm: str = "layer"  # the configurations saved before it existed had a LayerNorm
+    embedding_norm: str | None = None  # None: `default_embedding_norm(variant)`
 
     def __post_init__(self):
         parse_variant(self.variant)
+        if self.embedding_norm is None:
+            self.embedding_norm = default_embedding_norm(self.variant)
         if self.embedding_norm not in EMBEDDING_NORMS:
             raise ValueError(f"unknown embedding norm {self.embedding_norm!r}: one of {', '.join(EMBEDDING_NORMS)}")
 
