@@ -13,7 +13,7 @@ from skills.policy.occp.model import PolicyNet
 
 def test_the_spread_is_zero_for_a_backbone_that_ignores_its_inputs_and_the_fresh_reference_is_seeded():
     torch.manual_seed(0)
-    net = PolicyNet(PolicyConfig(variant="mosaic", **TINY_POLICY)).eval()
+    net = PolicyNet(PolicyConfig(variant="mosaic", embedding_norm="layer", **TINY_POLICY)).eval()
     rng = np.random.default_rng(0)
     samples = SimpleNamespace(images=rng.integers(0, 256, (8, 32, 32, 3), dtype=np.uint8),
                               demos=rng.integers(0, 256, (2, 2, 16, 16, 3), dtype=np.uint8))
