@@ -120,11 +120,10 @@ def run(args) -> int:
                              f"{(model_cfg.variant, model_cfg.action_repeat)} (with --modules, a variant "
                              "fed the other boxes, -gt-bb or the detector's, is a start too)")
         model_cfg = start.config
+    source = args.init_from if start is not None else args.backbone_from  # the network model_cfg came from
     if args.demo_in_control and not model_cfg.demo_in_control:
-        source = args.init_from if start is not None else args.backbone_from
         raise UsageError(f"--demo-in-control: {source} is a network without the demonstration's embedding")
     if args.embedding_norm not in (None, model_cfg.embedding_norm):
-        source = args.init_from if start is not None else args.backbone_from
         raise UsageError(f"--embedding-norm {args.embedding_norm}: {source} has a {model_cfg.embedding_norm} norm")
     modules = list(dict.fromkeys(m for m in args.modules.split(",") if m))
     if modules and start is None and backbone is None:
@@ -207,8 +206,10 @@ def check_same_network(out: Path, model_cfg) -> None:
     unreadable OUT/config.json is left to the training state's own checks."""
     import json
 
+    from skills.policy.occp.config import saved_model_config
+
     try:
-        theirs = {"embedding_norm": "layer", **json.loads((out / "config.json").read_text())["model"]}
+        theirs = saved_model_config(json.loads((out / "config.json").read_text())["model"])
     except (OSError, ValueError, KeyError, TypeError):
         return
     for key, ours in model_cfg.to_dict().items():

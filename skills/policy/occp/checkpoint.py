@@ -20,14 +20,14 @@ def save_policy(model, out_dir: str | Path, metadata: dict) -> None:
 
 def load_policy(path: str | Path, env: str | None = None):
     """(policy network in eval mode, config dict); with `env`, CheckpointError unless trained on it."""
-    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.config import PolicyConfig, saved_model_config
     from skills.policy.occp.model import PolicyNet
 
     config = read_checkpoint_config(path, FORMAT, "policy")
     if env is not None and config.get("env") != env:
         raise CheckpointError(f"a policy trained on {config.get('env')!r}, not {env!r}", str(path))
     try:
-        model = PolicyNet(PolicyConfig(**{"embedding_norm": "layer", **config["model"]}))  # layer: before the field
+        model = PolicyNet(PolicyConfig(**saved_model_config(config["model"])))
     except (KeyError, TypeError, ValueError) as e:
         raise CheckpointError(f"bad model section in config.json: {e}", str(Path(path) / "config.json"))
     return load_weights(model, path), config

@@ -35,6 +35,12 @@ def default_embedding_norm(variant: str) -> str:
     return "batch" if base == "mosaic" and not proprio else "layer"
 
 
+def saved_model_config(model: dict) -> dict:
+    """A config.json "model" section with the fields added since it was saved set to what those
+    networks had (`embedding_norm`: a LayerNorm)."""
+    return {"embedding_norm": "layer", **model}
+
+
 VARIANTS = tuple(b + g + p for b in BASES for g in ("", "-gt-bb") for p in ("", "-p")
                  if not (b == "mosaic" and g))
 # how a detector-fed policy's place box is chosen (skills.policy.occp.boxes), in training and at test;
@@ -59,7 +65,7 @@ class PolicyConfig:
     per feature over the batch ("batch", a BatchNorm: running statistics at test): with a
     LayerNorm, `mosaic`'s embedding, its control module's only input, collapsed to one vector
     for every input in training (`default_embedding_norm`, the default). A configuration saved
-    before the field existed had a LayerNorm (`checkpoint.load_policy` reads it so)."""
+    before the field existed had a LayerNorm (`saved_model_config`)."""
 
     variant: str = "mosaic-cod"
     image_size: int = 128
