@@ -1,5 +1,6 @@
 """`tamp` command line: JSON output, FD-style text, exit codes, plan files, one-line errors."""
 import json
+import time
 from pathlib import Path
 
 import pytest
@@ -59,7 +60,8 @@ def test_exit_codes_for_each_outcome(capsys, tmp_path):
     text = prob.read_text()
     (tmp_path / "unsolvable.pddl").write_text(text[:text.index("(:goal")] + "(:goal (on b1 b1)))")
     assert run(capsys, "plan", dom, tmp_path / "unsolvable.pddl")[0] == exitcodes.UNSOLVABLE
-    code, out, _ = run(capsys, "plan", *bw("bw-12-00"), "--heuristic", "hmax", "--time-limit", "0.3", "--json")
+    # 3 s: more than parsing, grounding and loading the compiled kernels take on a slow machine
+    code, out, _ = run(capsys, "plan", *bw("bw-12-00"), "--heuristic", "hmax", "--time-limit", "3", "--json")
     assert code == exitcodes.OUT_OF_TIME and json.loads(out)["status"] == "timeout"
     assert json.loads(out)["expanded"] > 0
     code, out, _ = run(capsys, "plan", *bw("bw-12-00"), "--heuristic", "hmax", "--memory-limit", "1", "--json")
@@ -366,6 +368,22 @@ def test_ipc_domains_fast_downward_accepts_are_solved_at_its_optimal_cost(capsys
     if domain.startswith("tidybot"):  # '- object' is blanked, not the '-object' inside a name
         assert json.loads(out)["plan"][0].startswith("(finish-object ")
     assert err == (f"tamp plan: warning: {IPC / domain / 'domain.pddl'}: {warning}\n" if warning else ""), err
+
+
+def test_the_alarm_fires_again_when_its_exception_is_dropped():
+    from tamp.commands.plan import TimeLimitReached, alarm
+
+    t0, caught = time.perf_counter(), 0
+    with pytest.raises(TimeLimitReached):
+        with alarm(0.05):
+            while time.perf_counter() - t0 < 2:
+                try:
+                    time.sleep(0.001)
+                except TimeLimitReached:  # dropped, as Python drops one raised in a weakref callback
+                    if caught:
+                        raise
+                    caught += 1
+    assert caught == 1 and time.perf_counter() - t0 < 1
 
 
 def test_the_time_limit_holds_while_parsing_and_grounding(capsys, tmp_path):

@@ -62,6 +62,9 @@ def run(args) -> int:
     return EXIT_OF_STATUS[result.status]
 
 
+REPEAT_S = 0.05
+
+
 class TimeLimitReached(BaseException):
     """Raised by `alarm`; a BaseException, so that no parser's `except Exception` turns it into a
     parse error."""
@@ -69,7 +72,9 @@ class TimeLimitReached(BaseException):
 
 @contextmanager
 def alarm(seconds: float | None):
-    """Raise TimeLimitReached in the main thread once `seconds` (None: never) have passed inside."""
+    """Raise TimeLimitReached in the main thread once `seconds` (None: never) have passed inside,
+    and again every REPEAT_S after that until the block is left: a signal handler's exception that
+    lands in a weakref callback or a finaliser is printed and dropped by Python, not propagated."""
     if seconds is None:
         yield
         return
@@ -78,7 +83,7 @@ def alarm(seconds: float | None):
         raise TimeLimitReached
 
     previous = signal.signal(signal.SIGALRM, expired)
-    signal.setitimer(signal.ITIMER_REAL, seconds)
+    signal.setitimer(signal.ITIMER_REAL, seconds, REPEAT_S)
     try:
         yield
     finally:
