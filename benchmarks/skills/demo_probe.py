@@ -13,7 +13,11 @@ one: the other-frame row says whether the image reaches the actions) and how muc
 embedding varies across the samples, beside a fresh network's of the same configuration (a
 spread near 0: the backbone gives one embedding whatever it is fed; a batch norm keeps each
 feature's spread over a training batch at its learned scale, so for it the figure says less and
-the other-frame row more). A network that ignores its demonstration shows no rise and no move;
+the other-frame row more); and whether the demonstration tokens hold the pick object and the
+place at all (a leave-one-out linear read-out over the probe's demonstrations, beside a fresh
+network's: a read-out at chance says the demonstration encoder drops what the control would need,
+one well above it with no rise below says the control does not use it). A network that ignores
+its demonstration shows no rise and no move;
 one that follows it shows both for the swaps, most in the reaching module for "other object",
 and little for "own, another". Samples whose variation has
 fewer than two demonstrations, or none to swap to, are left out of the rows that need them.
@@ -39,6 +43,7 @@ SWAPS = ("own", "own, another", "other object", "other place")
 OTHER_FRAME = "own; another episode's frame"
 BATCH = 128
 SPREAD_SAMPLES = 256
+READOUT_RIDGE = 0.01
 
 
 def swapped_demos(samples, rng: np.random.Generator) -> dict[str, np.ndarray]:
@@ -107,13 +112,10 @@ def outputs(net, samples, tokens: torch.Tensor, demo_idx: np.ndarray,
     return np.concatenate(nll), np.concatenate(modes)
 
 
-def rows(name: str, net, samples, conds: dict[str, tuple[np.ndarray, np.ndarray]]) -> list[str]:
+def rows(name: str, net, samples, conds: dict[str, tuple[np.ndarray, np.ndarray]],
+         tokens: torch.Tensor) -> list[str]:
     """The table rows of one policy: per condition and module, samples, NLL, its rise over the
-    own demonstration's and the arm action's move."""
-    from skills.policy.occp.feeds import channels_first
-
-    with torch.no_grad():
-        tokens = net.backbone.demo_tokens(channels_first(samples.demos))
+    own demonstration's and the arm action's move (`tokens`: every demonstration's)."""
     base_nll, base_mode = outputs(net, samples, tokens, *conds["own"])
     label_size = np.abs(samples.actions[:, :3]).mean(1)
     out = []
@@ -137,6 +139,7 @@ def main() -> None:
     args = ap.parse_args()
     from skills.policy.occp.checkpoint import load_policy
     from skills.policy.occp.data import load
+    from skills.policy.occp.feeds import channels_first
 
     torch.set_num_threads(2)
     print("| policy | demonstration | module | samples | NLL | rise | arm move (mode x y z) | expert label size |")
@@ -150,11 +153,19 @@ def main() -> None:
             samples = load(args.data, args.env, args.cache, *settings)
             loaded[settings] = samples, conditions(samples, np.random.default_rng(args.seed))
         samples, conds = loaded[settings]
-        print("\n".join(rows(f"`{path}` ({c.variant})", net, samples, conds)), flush=True)
-        spread, fresh = embedding_spread(net, samples, conds["own"][0], args.seed)
-        gates.append(f"`{path}`: gate {gate_line(net)}; embedding spread {spread:.3f} (fresh network: {fresh:.3f})")
+        fresh = fresh_network(net, args.seed)
+        with torch.no_grad():
+            tokens = [model.backbone.demo_tokens(channels_first(samples.demos)) for model in (net, fresh)]
+        print("\n".join(rows(f"`{path}` ({c.variant})", net, samples, conds, tokens[0])), flush=True)
+        spread = [embedding_spread(model, samples, conds["own"][0], t, args.seed) for model, t in zip((net, fresh), tokens)]
+        readout = [demo_readout(t.numpy(), samples.demo_variation) for t in tokens]
+        gates.append(f"`{path}`: gate {gate_line(net)}; embedding spread {spread[0]:.3f} (fresh network: {spread[1]:.3f}); "
+                     f"demonstration tells object {readout[0][0]:.2f} / place {readout[0][1]:.2f} "
+                     f"(fresh: {readout[1][0]:.2f} / {readout[1][1]:.2f})")
     print("\nThe control embedding's gate (the factor it enters the control modules with) and its spread across "
-          "the samples (per feature the standard deviation over samples, averaged, over the root mean square):\n")
+          "the samples (per feature the standard deviation over samples, averaged, over the root mean square); "
+          f"how well the demonstration tokens of the {len(samples.demos)} demonstrations tell their pick object "
+          "and their place (leave-one-out ridge read-out; chance 1 / classes):\n")
     print("\n".join(f"- {line}" for line in gates))
 
 
@@ -164,23 +175,46 @@ def gate_line(net) -> str:
     return ", ".join(gates) or "none (the control embedding is the module's only input)"
 
 
-@torch.no_grad()
-def embedding_spread(net, samples, demo_idx: np.ndarray, seed: int) -> tuple[float, float]:
-    """(the control embedding's spread across up to SPREAD_SAMPLES samples, each with its
-    demonstration `demo_idx`, the same for a fresh network of `net`'s configuration seeded with
-    `seed`): per feature the standard deviation over samples, averaged, over the root mean square."""
-    from skills.policy.occp.feeds import channels_first
+def demo_readout(tokens: np.ndarray, demo_variation: np.ndarray) -> tuple[float, float]:
+    """(object, place): the leave-one-out accuracy of telling each demonstration's pick object and
+    its place from its tokens (`tokens`: one row per demonstration) by a linear read-out: ridge
+    regression on one-hot classes over the flattened, standardised tokens, penalty READOUT_RIDGE
+    (the kernel's diagonal is 1 on average). Chance: 1 / classes."""
+    x = tokens.reshape(len(tokens), -1).astype(np.float64)
+    x = (x - x.mean(0)) / (x.std(0) + 1e-8)
+    kernel = x @ x.T / x.shape[1]
+    hat = kernel @ np.linalg.inv(kernel + READOUT_RIDGE * np.eye(len(x)))
+    leverage = np.diag(hat)[:, None]  # < 1 for a positive penalty
+    accuracies = []
+    for part in (1, 2):  # variations are 'env/pick/place'
+        labels = np.array([v.split("/")[part] for v in demo_variation])
+        classes = np.unique(labels)
+        y = (labels[:, None] == classes).astype(np.float64)
+        y -= y.mean(0)
+        held_out = (hat @ y - leverage * y) / (1 - leverage)  # each fit without its own demonstration
+        accuracies.append(float(np.mean(held_out.argmax(1) == np.searchsorted(classes, labels))))
+    return accuracies[0], accuracies[1]
+
+
+def fresh_network(net, seed: int):
+    """A fresh network of `net`'s configuration, seeded with `seed`, in training mode (a batch norm
+    normalises as in training)."""
     from skills.policy.occp.model import PolicyNet
 
-    pick = np.random.default_rng(seed).permutation(np.flatnonzero(demo_idx >= 0))[:SPREAD_SAMPLES]
-    demos, per_sample = np.unique(demo_idx[pick], return_inverse=True)
-    images, clips = channels_first(samples.images[pick]), channels_first(samples.demos[demos])
     torch.manual_seed(seed)
-    spreads = []
-    for model in (net, PolicyNet(net.config)):  # the fresh one in training mode: a batch norm normalises as in training
-        z = model.backbone(images, model.backbone.demo_tokens(clips)[per_sample])
-        spreads.append((z.std(0).mean() / z.pow(2).mean().sqrt()).item())
-    return spreads[0], spreads[1]
+    return PolicyNet(net.config)
+
+
+@torch.no_grad()
+def embedding_spread(net, samples, demo_idx: np.ndarray, tokens: torch.Tensor, seed: int) -> float:
+    """The control embedding of `net` across up to SPREAD_SAMPLES samples picked with `seed`, each
+    with its demonstration `demo_idx` (`tokens`: every demonstration's): per feature the standard
+    deviation over samples, averaged, over the root mean square."""
+    from skills.policy.occp.feeds import channels_first
+
+    pick = np.random.default_rng(seed).permutation(np.flatnonzero(demo_idx >= 0))[:SPREAD_SAMPLES]
+    z = net.backbone(channels_first(samples.images[pick]), tokens[demo_idx[pick]])
+    return (z.std(0).mean() / z.pow(2).mean().sqrt()).item()
 
 
 if __name__ == "__main__":
