@@ -32,13 +32,15 @@ class CODPerception:
         """The task embedding the detector is conditioned on for a scene of `cubes` (made once)."""
         import torch
 
+        from perception.pixels import channels_first
+
         key = tuple(cubes)
         if key not in self._embeddings:
             if self.demonstration is None:
                 raise ValueError("the cod perception needs a demonstration maker to condition on")
             c = self.model.config
             clip = self.demonstration(f"blocks/{cubes[0]}/{cubes[1]}", list(cubes), c.demo_frames, c.demo_size)
-            clip = torch.from_numpy(np.asarray(clip)).permute(0, 3, 1, 2)[None].float() / 255
+            clip = channels_first(np.asarray(clip))[None]
             with torch.inference_mode():
                 self._embeddings[key] = self.model.embed_demo(clip)[0]
         return self._embeddings[key]
@@ -46,9 +48,9 @@ class CODPerception:
     def boxes(self, image: np.ndarray, cubes) -> tuple[np.ndarray, list[str]]:
         """(object boxes (K, 4) in pixels, their classes): detections above MIN_SCORE that are not
         other places."""
-        import torch
+        from perception.pixels import channels_first
 
-        tensor = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1)[None].float() / 255
+        tensor = channels_first(image)[None]
         det = self.model.detect(tensor, self.embedding(cubes))[0]
         classes = self.model.config.classes
         keep = [i for i, (label, score) in enumerate(zip(det["labels"], det["scores"]))

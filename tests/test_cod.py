@@ -8,6 +8,7 @@ from perception.cod.config import CODConfig
 from perception.cod.data import MAX_BOXES, FrameSet
 from perception.cod.model import ConditionedDetector
 from perception.cod.train import CODTrainConfig, step_loss, train
+from perception.pixels import channels_first
 from skills.commands import Command
 from tamp.cli import main
 from tamp.exitcodes import BAD_CHECKPOINT, BAD_DATASET, BAD_INPUT, USAGE
@@ -44,11 +45,11 @@ def tiny_model(seed=0):
 
 
 def clip(frames, k):
-    return torch.from_numpy(frames.demos[k]).permute(0, 3, 1, 2)[None].float() / 255
+    return channels_first(frames.demos[k])[None]
 
 
 def image(frames, i):
-    return torch.from_numpy(frames.images[i]).permute(2, 0, 1)[None].float() / 255
+    return channels_first(frames.images[i])[None]
 
 
 def test_detections_have_torchvision_shapes():

@@ -29,7 +29,7 @@ def test_the_spread_is_zero_for_a_backbone_that_ignores_its_inputs_and_the_fresh
 
 
 def demo_tokens(net, samples):
-    from skills.policy.occp.feeds import channels_first
+    from perception.pixels import channels_first
 
     with torch.no_grad():
         return net.backbone.demo_tokens(channels_first(samples.demos))

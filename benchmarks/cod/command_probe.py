@@ -36,12 +36,13 @@ def accuracy(model, clips: np.ndarray, variations) -> tuple[float, float]:
     """(pick, place) share of `clips` whose command the heads name."""
     import torch
 
-    from perception.cod.train import clip_tensor, command_targets
+    from perception.cod.train import command_targets
+    from perception.pixels import channels_first
 
     picks, places = command_targets(model.config, variations)
     model.eval()
     with torch.no_grad():
-        embedding = torch.cat([model.embed_demo(clip_tensor(clips[i:i + 64])) for i in range(0, len(clips), 64)])
+        embedding = torch.cat([model.embed_demo(channels_first(clips[i:i + 64])) for i in range(0, len(clips), 64)])
         read_picks, read_places = model.read_command(embedding)
         return (read_picks == picks).float().mean().item(), (read_places == places).float().mean().item()
 

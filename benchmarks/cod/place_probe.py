@@ -21,13 +21,14 @@ def probe_episode(model, seed: int) -> dict:
     import torch
 
     from perception.cod.evaluate import evaluate
-    from perception.cod.train import clip_tensor, command_parts
+    from perception.cod.train import command_parts
+    from perception.pixels import channels_first
 
     samples: list = []
     result = evaluate(model, "blocks", 1, seed, samples=samples)
     sample, place = samples[0], result["target-place"]
     with torch.no_grad():
-        embedding = model.embed_demo(clip_tensor(sample["demo"][None]))
+        embedding = model.embed_demo(channels_first(sample["demo"][None]))
         read_pick, read_place = model.read_command(embedding)
     command = command_parts(sample["variation"])
     return {"variation": sample["variation"], "kind": "slot" if command[1] == "slot" else "cube",

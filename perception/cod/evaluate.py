@@ -17,6 +17,7 @@ import numpy as np
 import torch
 
 from perception.cod.config import COD_CLASSES
+from perception.pixels import channels_first
 
 SCORED = ("target", "target-place")
 
@@ -73,7 +74,7 @@ def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, 
     detecting, each frame's top box per class)."""
     classes = model.config.classes
     start = time.perf_counter()
-    detections = [model.detect(torch.from_numpy(img).permute(2, 0, 1)[None].float() / 255, embedding)[0]
+    detections = [model.detect(channels_first(img)[None], embedding)[0]
                   for img in images]
     seconds = time.perf_counter() - start
     tops = [top_boxes(det, classes) for det in detections]
@@ -124,7 +125,7 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
                                size=c.demo_size, camera_size=c.image_size)
             start = time.perf_counter()
             with torch.inference_mode():
-                embedding = model.embed_demo(torch.from_numpy(clip).permute(0, 3, 1, 2)[None].float() / 255)[0]
+                embedding = model.embed_demo(channels_first(clip)[None])[0]
             embed_s += time.perf_counter() - start
             seconds, tops = score_frames(model, np.asarray(out["images"]), out["boxes"], np.asarray(out["labels"]),
                                          out["reaching"], embedding, scores)

@@ -23,6 +23,7 @@ from perception.cod.checkpoint import save_detector
 from perception.cod.config import CODConfig
 from perception.cod.data import FrameSet
 from perception.cod.model import ConditionedDetector
+from perception.pixels import channels_first
 from planner.train_state import load_training_state, save_training_state, warmup_cosine
 from skills.demo_groups import make_groups, split_episodes, writes_model
 
@@ -58,8 +59,8 @@ def training_metadata(env: str, datasets, agent_frames_per_episode: int, frames:
 def batch_tensors(frames: FrameSet, groups, classes: int):
     """(images (B, 3, S, S), demos (D, T, 3, s, s), frames per demo, torchvision targets) of groups."""
     idx = np.concatenate([g for _, g in groups])
-    images = torch.from_numpy(frames.images[idx]).permute(0, 3, 1, 2).contiguous().float() / 255  # see clip_tensor
-    demos = clip_tensor(frames.demos[[d for d, _ in groups]])
+    images = channels_first(frames.images[idx])
+    demos = channels_first(frames.demos[[d for d, _ in groups]])
     counts = torch.tensor([len(g) for _, g in groups])
     targets = []
     for i in idx:
@@ -92,7 +93,7 @@ def step_loss(model: ConditionedDetector, frames: FrameSet, groups, extra_demos=
     if c.picks:
         ids = [d for d, _ in groups] + list(extra_demos)
         if len(extra_demos):
-            embedding = torch.cat([embedding, model.embed_demo(clip_tensor(frames.demos[list(extra_demos)]))])
+            embedding = torch.cat([embedding, model.embed_demo(channels_first(frames.demos[list(extra_demos)]))])
         loss = loss + model.command_loss(embedding, *command_targets(c, frames.demo_variation[ids]))
     return loss
 
@@ -102,12 +103,6 @@ def command_targets(config: CODConfig, variations) -> tuple[torch.Tensor, torch.
     parts = [command_parts(v) for v in variations]
     return (torch.tensor([config.picks.index(p) for p, _ in parts]),
             torch.tensor([config.places.index(q) for _, q in parts]))
-
-
-def clip_tensor(clips: np.ndarray) -> torch.Tensor:
-    """Demonstration clips (D, T, s, s, 3) uint8 -> (D, T, 3, s, s) float in [0, 1]."""
-    # contiguous: a channels-last batch of 3 crashes torch 2.14's CPU convolution backward
-    return torch.from_numpy(clips).permute(0, 1, 4, 2, 3).contiguous().float() / 255
 
 
 def train_commands(model: ConditionedDetector, clips: np.ndarray, variations, cfg: CODTrainConfig,
@@ -129,7 +124,7 @@ def train_commands(model: ConditionedDetector, clips: np.ndarray, variations, cf
         order, total = rng.permutation(len(clips)), 0.0
         for i in range(0, len(order), 32):
             batch = order[i:i + 32]
-            loss = model.command_loss(model.embed_demo(clip_tensor(clips[batch])), picks[batch], places[batch])
+            loss = model.command_loss(model.embed_demo(channels_first(clips[batch])), picks[batch], places[batch])
             opt.zero_grad()
             loss.backward()
             opt.step()

@@ -27,6 +27,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from perception.pixels import channels_first
 from skills.policy import mixture
 from skills.policy.occp.boxes import HeldPlaceBox, scored_boxes
 from skills.policy.occp.config import TEST_PLACE_BOX_RULES
@@ -68,7 +69,7 @@ class LearnedPolicy:
             raise ValueError("a learned policy needs a demonstration maker to condition on")
         clip = self.demonstration(command.variation, list(getattr(env, "cubes", []) or []) or None,
                                   self.c.demo_frames, self.c.demo_size)
-        frames = torch.from_numpy(np.asarray(clip)).permute(0, 3, 1, 2)[None].float() / 255
+        frames = channels_first(np.asarray(clip))[None]
         with torch.inference_mode():
             self.tokens = self.net.backbone.demo_tokens(frames)
             self.embedding = self.detector.embed_demo(frames)[0] if self.detector is not None else None
@@ -98,7 +99,7 @@ class LearnedPolicy:
         start = time.perf_counter()
         image = observation["front_image"]
         self.last_boxes = self._boxes(image)
-        tensor = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1)[None].float() / 255
+        tensor = channels_first(image)[None]
         proprio = torch.from_numpy(np.concatenate([np.asarray(observation[k], np.float32) for k in PROPRIO_KEYS]))[None]
         boxes = torch.from_numpy(np.nan_to_num(self.last_boxes, nan=0.0))[None]
         with torch.inference_mode():

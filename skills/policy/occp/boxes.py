@@ -15,6 +15,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from perception.pixels import channels_first
+
 BOX_CLASSES = ("target", "target-place")
 
 
@@ -37,7 +39,7 @@ def scored_boxes(detector, image: np.ndarray, embedding: torch.Tensor) -> tuple[
     `embedding` (its demonstration's, made once per skill), and their (2,) scores (0 where none)."""
     from perception.cod.evaluate import top_detections
 
-    tensor = torch.from_numpy(np.ascontiguousarray(image)).permute(2, 0, 1)[None].float() / 255
+    tensor = channels_first(image)[None]
     with torch.inference_mode():
         top = top_detections(detector.detect(tensor, embedding)[0], detector.config.classes)
     none = (np.full(4, np.nan), 0.0)
@@ -95,8 +97,7 @@ def _detect_all(steps, detector, progress=None) -> tuple[np.ndarray, np.ndarray]
                 raise DatasetError(f"no successful demonstration of {variation} among the datasets")
             clip = steps.demos[int(demos[0])]
             with torch.inference_mode():
-                embeddings[variation] = detector.embed_demo(
-                    torch.from_numpy(clip).permute(0, 3, 1, 2)[None].float() / 255)[0]
+                embeddings[variation] = detector.embed_demo(channels_first(clip)[None])[0]
         out[i], scores[i] = scored_boxes(detector, image, embeddings[variation])
         if progress:
             progress(1)

@@ -18,13 +18,8 @@ from __future__ import annotations
 import numpy as np
 import torch
 
+from perception.pixels import channels_first
 from skills.demo_groups import make_groups
-
-
-def channels_first(pixels: np.ndarray) -> torch.Tensor:
-    """uint8 frames (..., S, S, 3) -> float (..., 3, S, S) in [0, 1], contiguous (a channels-last
-    batch of 3 crashes torch 2.14's CPU convolution backward)."""
-    return torch.from_numpy(pixels).float().div_(255).movedim(-1, -3).contiguous()
 
 
 def batch_of(steps, groups, boxes: np.ndarray) -> dict:
