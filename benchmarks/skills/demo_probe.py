@@ -178,20 +178,23 @@ def gate_line(net) -> str:
 def demo_readout(tokens: np.ndarray, demo_variation: np.ndarray) -> tuple[float, float]:
     """(object, place): the leave-one-out accuracy of telling each demonstration's pick object and
     its place from its tokens (`tokens`: one row per demonstration) by a linear read-out: ridge
-    regression on one-hot classes over the flattened, standardised tokens, penalty READOUT_RIDGE
-    (the kernel's diagonal is 1 on average). Chance: 1 / classes."""
-    x = tokens.reshape(len(tokens), -1).astype(np.float64)
+    regression, with an unpenalised intercept, on one-hot classes over the flattened, standardised
+    tokens, penalty READOUT_RIDGE (the kernel's diagonal is 1 on average); each demonstration is
+    predicted by the fit without it (the exact leave-one-out residual of a linear smoother)."""
+    n = len(tokens)
+    x = tokens.reshape(n, -1).astype(np.float64)
     x = (x - x.mean(0)) / (x.std(0) + 1e-8)
     kernel = x @ x.T / x.shape[1]
-    hat = kernel @ np.linalg.inv(kernel + READOUT_RIDGE * np.eye(len(x)))
-    leverage = np.diag(hat)[:, None]  # < 1 for a positive penalty
+    # hat matrix: the centred features' ridge smoother plus the intercept's mean (x is centred, so
+    # the two are orthogonal); without the mean a held-out label would be read back from itself
+    hat = kernel @ np.linalg.inv(kernel + READOUT_RIDGE * np.eye(n)) + 1.0 / n
+    leverage = np.diag(hat)[:, None]  # < 1 for a positive penalty and n > 1
     accuracies = []
     for part in (1, 2):  # variations are 'env/pick/place'
         labels = np.array([v.split("/")[part] for v in demo_variation])
         classes = np.unique(labels)
         y = (labels[:, None] == classes).astype(np.float64)
-        y -= y.mean(0)
-        held_out = (hat @ y - leverage * y) / (1 - leverage)  # each fit without its own demonstration
+        held_out = (hat @ y - leverage * y) / (1 - leverage)
         accuracies.append(float(np.mean(held_out.argmax(1) == np.searchsorted(classes, labels))))
     return accuracies[0], accuracies[1]
 
