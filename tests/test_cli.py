@@ -1,5 +1,6 @@
 """`tamp` command line: JSON output, FD-style text, exit codes, plan files, one-line errors."""
 import json
+import signal
 import time
 from pathlib import Path
 
@@ -373,7 +374,7 @@ def test_ipc_domains_fast_downward_accepts_are_solved_at_its_optimal_cost(capsys
 def test_the_alarm_fires_again_when_its_exception_is_dropped():
     from tamp.commands.plan import TimeLimitReached, alarm
 
-    t0, caught = time.perf_counter(), 0
+    t0, caught, before = time.perf_counter(), 0, signal.getsignal(signal.SIGALRM)
     with pytest.raises(TimeLimitReached):
         with alarm(0.05):
             while time.perf_counter() - t0 < 2:
@@ -384,6 +385,7 @@ def test_the_alarm_fires_again_when_its_exception_is_dropped():
                         raise
                     caught += 1
     assert caught == 1 and time.perf_counter() - t0 < 1
+    assert signal.getitimer(signal.ITIMER_REAL) == (0.0, 0.0) and signal.getsignal(signal.SIGALRM) is before
 
 
 def test_the_time_limit_holds_while_parsing_and_grounding(capsys, tmp_path):
