@@ -15,11 +15,11 @@ spread near 0: the backbone gives one embedding whatever it is fed; a batch norm
 feature's spread over a training batch at its learned scale, so for it the figure says less and
 the other-frame row more); and whether the demonstration tokens hold the pick object and the
 place at all (a leave-one-out linear read-out over the probe's demonstrations, beside a fresh
-network's: a read-out at chance says the demonstration encoder drops what the control would need,
-one well above it with no rise below says the control does not use it). A network that ignores
-its demonstration shows no rise and no move;
-one that follows it shows both for the swaps, most in the reaching module for "other object",
-and little for "own, another". Samples whose variation has
+network's: one well above chance with no rise in the rows says the control does not use what the
+tokens hold; one at chance may also be a read-out too weak for its few demonstrations, the more
+so for a small object whose token changes with the scene). A network that ignores its
+demonstration shows no rise and no move; one that follows it shows both for the swaps, most in
+the reaching module for "other object", and little for "own, another". Samples whose variation has
 fewer than two demonstrations, or none to swap to, are left out of the rows that need them.
 
 Box-fed variants get the samples' ground-truth boxes in every condition (not the detector's, which
