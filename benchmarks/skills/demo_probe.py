@@ -39,6 +39,8 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from perception.pixels import channels_first
+
 SWAPS = ("own", "own, another", "other object", "other place")
 OTHER_FRAME = "own; another episode's frame"
 BATCH = 128
@@ -97,7 +99,6 @@ def outputs(net, samples, tokens: torch.Tensor, demo_idx: np.ndarray,
     `demo_idx` of `tokens` (every demonstration's, computed once) and the agent frames of samples
     `frame_idx`; a -1 index gives a value the rows leave out."""
     from skills.policy import mixture
-    from perception.pixels import channels_first
 
     demo_idx = np.maximum(demo_idx, 0)
     nll, modes = [], []
@@ -139,7 +140,6 @@ def main() -> None:
     args = ap.parse_args()
     from skills.policy.occp.checkpoint import load_policy
     from skills.policy.occp.data import load
-    from perception.pixels import channels_first
 
     torch.set_num_threads(2)
     print("| policy | demonstration | module | samples | NLL | rise | arm move (mode x y z) | expert label size |")
@@ -213,8 +213,6 @@ def embedding_spread(net, samples, demo_idx: np.ndarray, tokens: torch.Tensor, s
     """The control embedding of `net` across up to SPREAD_SAMPLES samples picked with `seed`, each
     with its demonstration `demo_idx` (`tokens`: every demonstration's): per feature the standard
     deviation over samples, averaged, over the root mean square."""
-    from perception.pixels import channels_first
-
     pick = np.random.default_rng(seed).permutation(np.flatnonzero(demo_idx >= 0))[:SPREAD_SAMPLES]
     z = net.backbone(channels_first(samples.images[pick]), tokens[demo_idx[pick]])
     return (z.std(0).mean() / z.pow(2).mean().sqrt()).item()
