@@ -186,8 +186,9 @@ def demo_readout(tokens: np.ndarray, demo_variation: np.ndarray) -> tuple[float,
     x = (x - x.mean(0)) / (x.std(0) + 1e-8)
     kernel = x @ x.T / x.shape[1]
     # hat matrix: the centred features' ridge smoother plus the intercept's mean (x is centred, so
-    # the two are orthogonal); without the mean a held-out label would be read back from itself
-    hat = kernel @ np.linalg.inv(kernel + READOUT_RIDGE * np.eye(n)) + 1.0 / n
+    # the two are orthogonal); without the mean a held-out label would be read back from itself.
+    # K (K + lambda I)^-1 = (K + lambda I)^-1 K: the two commute, so one solve gives it
+    hat = np.linalg.solve(kernel + READOUT_RIDGE * np.eye(n), kernel) + 1.0 / n
     leverage = np.diag(hat)[:, None]  # < 1 for a positive penalty and n > 1
     accuracies = []
     for part in (1, 2):  # variations are 'env/pick/place'
