@@ -11,7 +11,7 @@
 #     occp-pick-place before its placing refit, commit 6b8a602), twice 8 epochs at 1e-3 on the
 #     blocks episodes (DATA: benchmarks/cod/collect_data.sh's folder with DART noise, its
 #     ur5e-*.hdf5 and panda-*.hdf5).
-# Then 16 x 10 x 1 rollouts (benchmarks/skills/run.py, OUT_PREFIX-VARIANT). OCCP's last step refits
+# Then 16 x 10 x 1 rollouts (benchmarks/skills/run.py, OUT_PREFIX-VARIANT). OCCP's refit step refits
 # its placing module alone on the frozen backbone (40 epochs, 16 demonstrations a batch; on blocks
 # on held place boxes, the placing samples whose box is not the expert's place left out): its
 # counterpart here refits the variant's modules the same way (OUT_PREFIX-VARIANT-refit; a one-module
