@@ -8,7 +8,7 @@ of the image; NaN where a step had none); the end effector at the release relati
 action there. A dash where the event did not happen.
 
     python benchmarks/skills/gripper_probe.py --policy checkpoints/occp-pick-place --env pick-place
-    python benchmarks/skills/gripper_probe.py --policy checkpoints/occp-blocks --env blocks --variations 1-8
+    python benchmarks/skills/gripper_probe.py --policy checkpoints/occp-blocks --env blocks --variations 1,2,3,4,5,6,7,8
 """
 from __future__ import annotations
 
