@@ -193,6 +193,23 @@ def test_skills_table_labels_each_rows_gripper_rule():
     assert gripper_label({"variant": "scripted expert", "release_lift": None}) == ""
 
 
+def test_skills_results_of_one_policy_with_other_rollouts_or_settings_get_other_names():
+    import argparse
+
+    from benchmarks.skills.run import result_name
+
+    def name(episodes=10, repeats=1, seed=0, tag="", lift=0.05, place_box="held"):
+        args = argparse.Namespace(policy="checkpoints/occp-blocks", env="blocks", episodes=episodes,
+                                  repeats=repeats, seed=seed)
+        return result_name(args, tag, lift, place_box, trained_rule="held")
+
+    assert name() == "occp-blocks-10x1-blocks"
+    assert name(repeats=3) == "occp-blocks-10x3-blocks"
+    assert name(seed=2) == "occp-blocks-10x1-seed2-blocks"
+    assert name(tag="variations-1-6", lift=0.0, place_box="truth") == \
+        "occp-blocks-variations-1-6-lift0-truth-place-box-10x1-blocks"
+
+
 def test_report_compares_on_the_problems_one_configuration_solved_and_warns_of_unreadable_lines(tmp_path, capsys):
     from benchmarks.report import UnknownConfiguration
 

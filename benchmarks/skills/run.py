@@ -1,6 +1,6 @@
 """Skills benchmark: single-step skill evaluation of trained policies in the thesis' Tables 3.6 / 3.9
-layout, with the thesis' figures beside them; writes RESULTS/NAME-ENV.json per run and rebuilds
-RESULTS/table.md from every JSON there.
+layout, with the thesis' figures beside them; writes a JSON per run into RESULTS (named by
+`result_name`: policy, settings, rollouts, env) and rebuilds RESULTS/table.md from every JSON there.
 
     python benchmarks/skills/run.py --policy checkpoints/occp-pick-place --env pick-place \
         --episodes 10 --repeats 3 --workers 2
@@ -109,15 +109,11 @@ def run(args) -> Path:
 
     variant = config.get("model", {}).get("variant", "scripted expert")
     lift = RELEASE_LIFT if args.release_lift is None else args.release_lift
-    name = "-".join(filter(None, ("scripted" if args.policy == "scripted" else Path(args.policy).name,
-                                  variations_tag(args.env, variations, cubes))))
     held = draws_release(variant)
-    if held and lift != RELEASE_LIFT:
-        name += f"-lift{lift:g}"
     trained_rule = config.get("place_box", "each-step")
     place_box = args.place_box or trained_rule
-    if place_box != trained_rule:
-        name += f"-{place_box}-place-box"
+    name = result_name(args, variations_tag(args.env, variations, cubes), lift if held else RELEASE_LIFT,
+                       place_box, trained_rule)
     sees_place_box = bool(config.get("cod")) and parse_variant(variant)[0] == "mosaic-cod"  # mosaic-ctod has none
     result.update(release_lift=lift if held else None, place_box=place_box if sees_place_box else None)
     from planner.checkpoints import weights_sha256
@@ -132,9 +128,27 @@ def run(args) -> Path:
                           f"{len(chunks)} worker process(es) of 1 thread",
                   training=config.get("training"))
     args.out.mkdir(parents=True, exist_ok=True)
-    path = args.out / f"{name}-{args.env}.json"
+    path = args.out / f"{name}.json"
     path.write_text(json.dumps(result, indent=1) + "\n")
     return path
+
+
+def result_name(args, variations_tag: str, release_lift: float, place_box: str, trained_rule: str) -> str:
+    """The results file's stem: the policy folder's name, then what sets this run apart from
+    another of the same policy (the variations unless all, a lift hold or a place-box rule other
+    than the default, the rollouts as EPISODESxREPEATS, a seed other than 0), then the env; so that
+    runs of one policy with other settings do not overwrite each other."""
+    from skills.policy.learned import RELEASE_LIFT
+
+    parts = ["scripted" if args.policy == "scripted" else Path(args.policy).name, variations_tag]
+    if release_lift != RELEASE_LIFT:
+        parts.append(f"lift{release_lift:g}")
+    if place_box != trained_rule:
+        parts.append(f"{place_box}-place-box")
+    parts.append(f"{args.episodes}x{args.repeats}")
+    if args.seed:
+        parts.append(f"seed{args.seed}")
+    return "-".join(filter(None, parts + [args.env]))
 
 
 def boxes_label(result: dict) -> str:
