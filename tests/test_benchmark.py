@@ -197,8 +197,9 @@ def test_skills_results_of_one_policy_with_other_rollouts_or_settings_get_other_
     import argparse
 
     from benchmarks.skills.run import result_name
+    from skills.policy.learned import RELEASE_LIFT
 
-    def name(episodes=10, repeats=1, seed=0, tag="", lift=0.05, place_box="held"):
+    def name(episodes=10, repeats=1, seed=0, tag="", lift=RELEASE_LIFT, place_box="held"):
         args = argparse.Namespace(policy="checkpoints/occp-blocks", env="blocks", episodes=episodes,
                                   repeats=repeats, seed=seed)
         return result_name(args, tag, lift, place_box, trained_rule="held")
@@ -206,6 +207,7 @@ def test_skills_results_of_one_policy_with_other_rollouts_or_settings_get_other_
     assert name() == "occp-blocks-10x1-blocks"
     assert name(repeats=3) == "occp-blocks-10x3-blocks"
     assert name(seed=2) == "occp-blocks-10x1-seed2-blocks"
+    assert name(lift=None) == "occp-blocks-10x1-blocks"  # a policy that draws no release
     assert name(tag="variations-1-6", lift=0.0, place_box="truth") == \
         "occp-blocks-variations-1-6-lift0-truth-place-box-10x1-blocks"
 

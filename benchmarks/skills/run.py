@@ -112,7 +112,7 @@ def run(args) -> Path:
     held = draws_release(variant)
     trained_rule = config.get("place_box", "each-step")
     place_box = args.place_box or trained_rule
-    name = result_name(args, variations_tag(args.env, variations, cubes), lift if held else RELEASE_LIFT,
+    name = result_name(args, variations_tag(args.env, variations, cubes), lift if held else None,
                        place_box, trained_rule)
     sees_place_box = bool(config.get("cod")) and parse_variant(variant)[0] == "mosaic-cod"  # mosaic-ctod has none
     result.update(release_lift=lift if held else None, place_box=place_box if sees_place_box else None)
@@ -133,15 +133,16 @@ def run(args) -> Path:
     return path
 
 
-def result_name(args, variations_tag: str, release_lift: float, place_box: str, trained_rule: str) -> str:
+def result_name(args, variations_tag: str, release_lift: float | None, place_box: str, trained_rule: str) -> str:
     """The results file's stem: the policy folder's name, then what sets this run apart from
-    another of the same policy (the variations unless all, a lift hold or a place-box rule other
-    than the default, the rollouts as EPISODESxREPEATS, a seed other than 0), then the env; so that
-    runs of one policy with other settings do not overwrite each other."""
+    another of the same policy (the variations unless all, a lift hold other than RELEASE_LIFT
+    where the policy draws its release (None where it does not), a place-box rule other than the
+    one it was trained with, the rollouts as EPISODESxREPEATS, a seed other than 0), then the env;
+    so that runs of one policy with other settings do not overwrite each other."""
     from skills.policy.learned import RELEASE_LIFT
 
     parts = ["scripted" if args.policy == "scripted" else Path(args.policy).name, variations_tag]
-    if release_lift != RELEASE_LIFT:
+    if release_lift not in (None, RELEASE_LIFT):
         parts.append(f"lift{release_lift:g}")
     if place_box != trained_rule:
         parts.append(f"{place_box}-place-box")
