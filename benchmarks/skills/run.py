@@ -109,13 +109,12 @@ def run(args) -> Path:
 
     variant = config.get("model", {}).get("variant", "scripted expert")
     lift = RELEASE_LIFT if args.release_lift is None else args.release_lift
-    held = draws_release(variant)
+    release_lift = lift if draws_release(variant) else None
     trained_rule = config.get("place_box", "each-step")
     place_box = args.place_box or trained_rule
-    name = result_name(args, variations_tag(args.env, variations, cubes), lift if held else None,
-                       place_box, trained_rule)
+    name = result_name(args, variations_tag(args.env, variations, cubes), release_lift, place_box, trained_rule)
     sees_place_box = bool(config.get("cod")) and parse_variant(variant)[0] == "mosaic-cod"  # mosaic-ctod has none
-    result.update(release_lift=lift if held else None, place_box=place_box if sees_place_box else None)
+    result.update(release_lift=release_lift, place_box=place_box if sees_place_box else None)
     from planner.checkpoints import weights_sha256
 
     if config.get("cod"):  # which detector fed the boxes, so that a later one is seen in the table
