@@ -1,9 +1,12 @@
-"""Where a trained OCCP policy reaches, and whether its detector pointed there: per rollout (the
-eval-skill scenes of `--seed`, repeat 0), whether the target box fed on the first frame (the arm
-at home, before it can give the object away) is on the commanded object (IoU >= 0.5 with the
-simulator's box), the outcome, and at the last reaching step the object the end effector is
-nearest to in x, y and its height above that object's centre. With --first-frame only the first
-column (no rollout: about 4 s a scene, for the demonstration).
+"""Which object a trained OCCP policy's detector names at the start of a skill, and where the
+policy reaches: per rollout (eval-skill's scenes and demonstrations of `--seed`, repeat 0), the
+object the target box fed at the first policy step (the arm at home, before it can give the
+object away) lies on (the largest IoU with the simulator's boxes, at least 0.5; "none" below, or
+for no box), whether that is the commanded one, the outcome, and at the last reaching step the
+object the end effector is nearest to in x, y and its height above that object's centre. With
+--first-frame only the first policy step, no rollout (about 4 s a scene, for the demonstration);
+with --cod DIR another detector than the policy's (one trained for its image and demonstration
+sizes), to score a detector on these frames before training a policy on it.
 
     python benchmarks/skills/reach_probe.py --policy runs/pp-unseen-occp-recipe --variations 1,6,11,16 --episodes 4
     python benchmarks/skills/reach_probe.py --policy checkpoints/occp-pick-place --first-frame --episodes 4
@@ -19,72 +22,92 @@ import numpy as np
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--policy", type=Path, default=Path("checkpoints/occp-pick-place"))
+    parser.add_argument("--cod", type=Path, help="the detector to feed (default: the one the policy names)")
     parser.add_argument("--env", choices=["pick-place", "blocks"], default="pick-place")
     parser.add_argument("--variations", default="all", help="'all' or comma-separated 1-based indices or keys")
     parser.add_argument("--cubes", default="red,green,blue,yellow", help="(blocks) the scene's cubes")
     parser.add_argument("--episodes", type=int, default=2, help="per variation")
     parser.add_argument("--seed", type=int, default=0, help="as eval-skill's --seed")
-    parser.add_argument("--first-frame", action="store_true", help="only the first frame's target box, no rollout")
+    parser.add_argument("--first-frame", action="store_true", help="only the first policy step's box, no rollout")
     args = parser.parse_args()
 
-    from gripper_probe import outcome  # this script's folder is on sys.path
-    from skills.episodes import execute_command, observe, start_episode
-    from skills.policy import make_policy
+    from gripper_probe import outcome  # the sibling probe's outcome names (this folder is on sys.path)
+    from skills.episodes import observe, run_episode_retrying, start_episode
+    from skills.policy.learned import LearnedPolicy
     from skills.sim import make_env
-    from skills.sim.camera import box_iou
     from skills.skill_eval import episode_seed
     from tamp.arguments import plugin_context, variations_and_cubes
 
     variations, cubes = variations_and_cubes(args.env, args.variations, args.cubes)
-    policy = make_policy("occp", plugin_context(args, args.policy))  # a policy of the other env fails here
+    policy = LearnedPolicy(args.policy, plugin_context(args, args.policy)["demonstration"], detector=args.cod,
+                           env=args.env)  # a policy of the other env fails here
     env = make_env(args.env, robot="ur5e", **({"cubes": cubes} if args.env == "blocks" else {}))
-    print("| variation | episode | first frame's target box on the object | outcome | nearest object at the "
-          "last reaching step, x-y distance (m) | end effector above it (m) |")
+    probe = Probe(env, policy)
+    print("| variation | episode | the first step's target box is on | outcome | nearest object at the last "
+          "reaching step, x-y distance (m) | end effector above it (m) |")
     print("|---|---|---|---|---|---|")
-    hits, last = [], LastReach(env, policy)
+    hits = 0
     for variation in variations:
         for e in range(args.episodes):
-            command = start_episode(env, variation, episode_seed(args.seed, 0, variation, e))
-            cells = ["-", "-", "-"]
-            if args.first_frame:
-                policy.reset(env, command)
-                policy._new_action(observe(env, policy.cameras))
-            else:  # eval-skill's rollout; `last` keeps its first frame's boxes
-                last.first_boxes, last.near = None, None
-                cells = [outcome(execute_command(env, command, policy)), *last.cells()]
-            fed = policy.last_boxes if args.first_frame else last.first_boxes
-            hits.append(box_iou(fed[0], policy._true_boxes(env.camera_size)[0]) >= 0.5)
-            print(f"| {variation} | {e} | {'yes' if hits[-1] else 'no'} | " + " | ".join(cells) + " |", flush=True)
-    print(f"\nfirst frame's target box on the object: {sum(hits)} of {len(hits)}")
+            seed = episode_seed(args.seed, 0, variation, e)
+            if args.first_frame:  # the policy's first step, as a rollout's (the k-th demonstration of the variation)
+                policy.reset(env, start_episode(env, variation, seed))
+                policy.act(observe(env, policy.cameras))
+                cells = ["-", "-", "-"]
+            else:
+                episode, _, _ = run_episode_retrying(env, variation, seed, render=False, policy=policy)
+                cells = [outcome(episode.outcome), *probe.reach_cells()]
+            hits += probe.named == policy.command.pick
+            print(f"| {variation} | {e} | {probe.named} | " + " | ".join(cells) + " |", flush=True)
+    print(f"\nthe first step's target box on the commanded object: {hits} of {len(variations) * args.episodes}")
     env.close()
 
 
-class LastReach:
-    """Wraps the policy's `act` to keep the boxes fed at its first step and the end effector's nearest
-    object while the reaching module acts."""
+class Probe:
+    """Wraps the policy's `reset` and `act`: `named`, the object the target box fed at the first
+    policy step lies on (read before that step's action moves anything), and `near`, the end
+    effector's nearest object while the reaching module acts. A rollout rerun after a simulator
+    abort starts afresh."""
 
     def __init__(self, env, policy):
-        self.env, self.near, self.first_boxes = env, None, None
-        act = policy.act
+        self.named, self.near = None, None
+        reset, act = policy.reset, policy.act
+
+        def resetting(env_, command) -> None:
+            self.named, self.near = None, None
+            reset(env_, command)
 
         def recording(observation):
+            out = act(observation)
+            if self.named is None:
+                self.named = named_object(env, policy.last_boxes[0])
             if not policy.enable.placing:
                 eef = env.eef_pos()
                 poses = {n: env.object_pose(n)[0] for n in env.movable if n != policy.command.place}
                 name = min(poses, key=lambda n: np.linalg.norm(eef[:2] - poses[n][:2]))
                 self.near = (name, float(np.linalg.norm(eef[:2] - poses[name][:2])), float(eef[2] - poses[name][2]))
-            out = act(observation)
-            if self.first_boxes is None:
-                self.first_boxes = policy.last_boxes.copy()
             return out
 
-        policy.act = recording
+        policy.reset, policy.act = resetting, recording
 
-    def cells(self) -> list[str]:
+    def reach_cells(self) -> list[str]:
         if self.near is None:
             return ["-", "-"]
         name, distance, height = self.near
         return [f"{name}, {distance:.3f}", f"{height:+.3f}"]
+
+
+def named_object(env, box: np.ndarray, min_iou: float = 0.5) -> str:
+    """The movable object whose simulator box (normalised, front camera) overlaps `box` most, if by
+    at least `min_iou`; "none" otherwise or for a missing box (NaN)."""
+    from skills.sim.camera import box_iou
+
+    if np.isnan(box).any():
+        return "none"
+    truths = env.ground_truth_boxes("front")[:len(env.movable)] / env.camera_size
+    ious = [box_iou(box, t) if not np.isnan(t).any() else 0.0 for t in truths]
+    best = int(np.argmax(ious))
+    return list(env.movable)[best] if ious[best] >= min_iou else "none"
 
 
 if __name__ == "__main__":
