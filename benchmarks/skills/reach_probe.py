@@ -104,10 +104,9 @@ def named_object(env, box: np.ndarray, min_iou: float = 0.5) -> str:
 
     if np.isnan(box).any():
         return "none"
-    truths = env.ground_truth_boxes("front")[:len(env.movable)] / env.camera_size
-    ious = [box_iou(box, t) if not np.isnan(t).any() else 0.0 for t in truths]
-    best = int(np.argmax(ious))
-    return list(env.movable)[best] if ious[best] >= min_iou else "none"
+    truths = env.ground_truth_boxes("front") / env.camera_size  # the movable objects' rows first
+    iou, name = max((box_iou(box, t) if not np.isnan(t).any() else 0.0, n) for n, t in zip(env.movable, truths))
+    return name if iou >= min_iou else "none"
 
 
 if __name__ == "__main__":
