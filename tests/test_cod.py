@@ -39,9 +39,9 @@ def synthetic_frames(n=16) -> FrameSet:
                     np.array(["blocks/red/slot", "blocks/blue/slot"]))
 
 
-def tiny_model(seed=0):
+def tiny_model(seed=0, **changes):
     torch.manual_seed(seed)
-    return ConditionedDetector(CODConfig(**TINY))
+    return ConditionedDetector(CODConfig(**{**TINY, **changes}))
 
 
 def clip(frames, k):
@@ -64,10 +64,10 @@ def test_detections_have_torchvision_shapes():
         assert set(d["labels"].tolist()) <= {1, 2, 3, 4}
 
 
-@pytest.fixture(scope="module")
-def trained_tiny():
+def train_tiny(**changes):
+    """(a tiny detector trained 100 steps on the synthetic frames, the frames, the step losses)."""
     frames = synthetic_frames()
-    model = tiny_model()
+    model = tiny_model(**changes)
     opt = torch.optim.AdamW(model.parameters(), lr=3e-3)
     groups = [(0, np.array([0, 2, 4, 6])), (1, np.array([1, 3, 5, 7]))]  # the same 4 images, both ways
     model.train()
@@ -81,6 +81,11 @@ def trained_tiny():
     return model.eval(), frames, losses
 
 
+@pytest.fixture(scope="module")
+def trained_tiny():
+    return train_tiny()
+
+
 def test_loss_falls_on_a_tiny_dataset(trained_tiny):
     _, _, losses = trained_tiny
     assert np.mean(losses[-5:]) < 0.5 * np.mean(losses[:3])
@@ -88,7 +93,22 @@ def test_loss_falls_on_a_tiny_dataset(trained_tiny):
 
 def test_film_conditioning_changes_the_target_box(trained_tiny):
     """The same image, two demonstrations: the top 'target' box moves from one square to the other."""
-    model, frames, _ = trained_tiny
+    assert_target_follows_the_demonstration(*trained_tiny[:2])
+
+
+def test_a_detector_conditioned_on_the_read_command_learns_the_same_task():
+    model, frames, _ = train_tiny(condition="command")
+    with torch.no_grad():
+        condition = model.condition(model.embed_demo(torch.cat([clip(frames, 0), clip(frames, 1)])))
+    assert condition.shape == (2, 3)  # 2 picks, 1 place: the heads' distributions side by side
+    assert torch.allclose(condition[:, :2].sum(1), torch.ones(2)) and torch.allclose(condition[:, 2], torch.ones(2))
+    assert model.film[0].in_features == 3
+    assert_target_follows_the_demonstration(model, frames)
+    with pytest.raises(ValueError, match="needs the command heads' vocabulary"):
+        tiny_model(condition="command", picks=(), places=())
+
+
+def assert_target_follows_the_demonstration(model, frames):
     tops = []
     for k in (0, 1):
         det = model.detect(image(frames, 8), model.embed_demo(clip(frames, k))[0])[0]
@@ -235,6 +255,12 @@ def test_train_cod_refuses_a_dataset_of_the_other_env(tmp_path, capsys):
                  "--cache", str(tmp_path / "cache"), "--reinit-video"])
     err = capsys.readouterr().err
     assert code == USAGE and "--reinit-video needs --init-from" in err and err.count("\n") == 1
+    save_detector(tiny_model(), tmp_path / "start", {"env": "pick-place"})
+    code = main(["train-cod", "--env", "pick-place", "--data", str(tmp_path / "pp.hdf5"), "--out", str(tmp_path / "m"),
+                 "--cache", str(tmp_path / "cache"), "--init-from", str(tmp_path / "start"), "--width", "8",
+                 "--image-size", "64", "--condition", "command"])
+    err = capsys.readouterr().err
+    assert code == USAGE and "conditioned on its embedding, not --condition command" in err and err.count("\n") == 1
 
 
 @pytest.mark.parametrize("goal, message", [("pink on red", "no block 'pink'"), ("red on red", "on itself"),
@@ -424,6 +450,27 @@ def test_a_place_counts_when_it_overlaps_any_of_its_true_boxes():
     assert s["precision@0.5"] == 0.5 and s["recall@0.5"] == 0.5 and s["iou_avg"] == 0.5
 
 
+def test_the_first_frame_is_scored_apart_as_well_as_with_the_rest():
+    from types import SimpleNamespace
+
+    import torch
+
+    from perception.cod.config import COD_CLASSES
+    from perception.cod.evaluate import ClassScore, score_frames
+
+    target = COD_CLASSES.index("target")
+    right, wrong = [0.0, 0, 10, 10], [50.0, 50, 60, 60]
+    boxes_by_frame = iter([right, wrong, wrong])  # the detector is right on the first frame only
+    model = SimpleNamespace(config=SimpleNamespace(classes=["target"]), detect=lambda image, embedding: [
+        {"boxes": torch.tensor([next(boxes_by_frame)]), "labels": torch.tensor([1]), "scores": torch.tensor([0.9])}])
+    truth = np.array([[right]] * 3)
+    scores, first = {"target": ClassScore()}, {"target": ClassScore()}
+    score_frames(model, np.zeros((3, 8, 8, 3), np.uint8), truth, np.full((3, 1), target), [1, 1, 0], None,
+                 scores, first)
+    assert (scores["target"].tp, scores["target"].fp) == (1, 2)
+    assert (first["target"].tp, first["target"].fp) == (1, 0)
+
+
 def test_a_choice_of_variations_draws_only_those_and_all_draws_as_before():
     import random
 
@@ -452,5 +499,6 @@ def test_eval_cod_prints_the_documented_keys_and_draws_the_first_episode(trained
     for name in ("target", "target-place"):
         assert {"precision@0.5", "recall@0.5", "iou_avg"} <= set(result[name])
         assert result[name]["frames"] == 2  # each frame holds one target and at least one place
+        assert result["first_frame"][name]["frames"] == 1  # the episode's first frame, scored apart too
     assert result["ms_per_frame"] > 0 and result["frames"] == 2
     assert imageio.imread(tmp_path / "sheet.png").shape == (2 * 192, 4 * 192, 3)  # 4 demo frames; 2 frames

@@ -7,6 +7,13 @@ the heads name. Chooses `--video-pool` for the blocks detector:
         --train runs/occp-blocks-data/panda-*.hdf5 runs/cod-blocks-demos/panda-{?,[0-3]?}.hdf5 \\
         --test runs/cod-blocks-demos/panda-4[0-7].hdf5
 
+With `--holdout-variations` (pick-place) the held-out demonstrations are those of the given
+variations in the --train datasets, trained on never: whether the encoder reads a pick and a
+place it has seen, only not together (the thesis' generalisation test, Table 3.12):
+
+    python benchmarks/cod/command_probe.py --pools mean max --train runs/cod-pick-place/panda.hdf5 \
+        --holdout-variations 1,6,11,16
+
 Clips are rendered (or read from --cache, the cache `tamp train-cod` uses) at the detector's
 default sizes: 4 frames of 64 px, from a 128 px camera.
 """
@@ -50,7 +57,9 @@ def accuracy(model, clips: np.ndarray, variations) -> tuple[float, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--train", type=Path, nargs="+", required=True, metavar="DATASET")
-    parser.add_argument("--test", type=Path, nargs="+", required=True, metavar="DATASET")
+    parser.add_argument("--test", type=Path, nargs="+", default=[], metavar="DATASET")
+    parser.add_argument("--holdout-variations", default="", metavar="SPEC",
+                        help="(pick-place) hold out these variations of the --train datasets instead of --test")
     parser.add_argument("--pools", nargs="+", default=["mean", "max"])
     parser.add_argument("--epochs", type=int, default=30)
     parser.add_argument("--seed", type=int, default=0)
@@ -64,14 +73,27 @@ def main() -> None:
     from perception.cod.model import ConditionedDetector
     from perception.cod.train import CODTrainConfig, command_parts, train_commands
 
+    if bool(args.test) == bool(args.holdout_variations):
+        parser.error("give either --test or --holdout-variations")
     torch.set_num_threads(2)
     train_clips, train_keys = load_clips(args.train, args.cache, args.render_workers)
-    test_clips, test_keys = load_clips(args.test, args.cache, args.render_workers)
+    if args.test:
+        test_clips, test_keys = load_clips(args.test, args.cache, args.render_workers)
+    else:
+        from tamp.arguments import UsageError, holdout_variations
+
+        try:
+            held = np.isin(train_keys, holdout_variations("pick-place", args.holdout_variations))
+        except UsageError as e:
+            parser.error(str(e))
+        test_clips, test_keys = train_clips[held], train_keys[held]
+        train_clips, train_keys = train_clips[~held], train_keys[~held]
     parts = {command_parts(v) for v in np.concatenate([train_keys, test_keys])}
     picks, places = {p for p, _ in parts}, {q for _, q in parts}
     print(f"{len(train_clips)} training and {len(test_clips)} held-out demonstrations, {args.epochs} epochs, "
           f"seed {args.seed}\n")
-    print("| video pool | pick, held out | place, held out | place, training | seconds |\n|---|---|---|---|---|")
+    print("| video pool | pick, held out | place, held out | pick, training | place, training | seconds |\n"
+          "|---|---|---|---|---|---|")
     for pool in args.pools:
         torch.manual_seed(args.seed)
         model = ConditionedDetector(CODConfig(video_pool=pool, picks=tuple(sorted(picks)), places=tuple(sorted(places))))
@@ -80,8 +102,8 @@ def main() -> None:
                        progress=False)
         seconds = time.perf_counter() - start
         pick, place = accuracy(model, test_clips, test_keys)
-        print(f"| {pool} | {pick:.3f} | {place:.3f} | {accuracy(model, train_clips, train_keys)[1]:.3f} | {seconds:.0f} |",
-              flush=True)
+        fitted = accuracy(model, train_clips, train_keys)
+        print(f"| {pool} | {pick:.3f} | {place:.3f} | {fitted[0]:.3f} | {fitted[1]:.3f} | {seconds:.0f} |", flush=True)
 
 
 if __name__ == "__main__":

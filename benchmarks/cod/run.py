@@ -69,6 +69,19 @@ def scene_accuracy(model_dir: Path, scenes: int, seed: int) -> dict:
             "failures": failures, "sim_errors": sim_errors, "cube_sets": len(perception._embeddings)}
 
 
+def first_frame_line(detection: dict) -> str:
+    """The episodes' first frames (the arm at home, a rollout's first policy step) and the command
+    heads' reading of the demonstrations, in one line."""
+    parts = [f"{k} P@0.5 {s['precision@0.5']:.3f} (IoU {s['iou_avg']:.3f})"
+             for k, s in detection["first_frame"].items()]
+    line = f"First frame of each episode (arm at home, {detection['episodes']} frames): " + ", ".join(parts) + "."
+    if "command_read_right" in detection:
+        read = detection["command_read_right"]
+        line += (f" Command heads on the demonstrations: pick read right in {read['pick']}, place in "
+                 f"{read['place']} of {detection['episodes']}.")
+    return line
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--model", type=Path, default=REPO / "checkpoints" / "cod-blocks")
@@ -133,6 +146,7 @@ def main() -> None:
              "False positives by phase (target / target-place): "
              + ", ".join(f"{k}: reaching {detection[k]['false_positives_reaching']}, placing "
                          f"{detection[k]['false_positives_placing']}" for k in ("target", "target-place") if k in detection),
+             "", first_frame_line(detection),
              "", "| speed on this CPU | value |", "|---|---|",
              f"| detector inference, ms per frame | {detection['ms_per_frame']:.1f} |",
              f"| demonstration embedding, ms (once per command) | {detection['ms_per_demo_embedding']:.1f} |"]

@@ -10,6 +10,7 @@ COD_CLASSES = ("target", "no-target", "target-place", "no-target-place")
 CTOD_CLASSES = ("target", "no-target")
 VARIANTS = {"cod": COD_CLASSES, "ctod": CTOD_CLASSES}
 VIDEO_POOLS = ("mean", "max")
+CONDITIONS = ("embedding", "command")
 
 
 @dataclass
@@ -38,11 +39,18 @@ class CODConfig:
     detections_per_image: int = 20
     picks: tuple[str, ...] = ()  # names a command can pick / place: an auxiliary head predicts them
     places: tuple[str, ...] = ()  # from the task embedding, so that it encodes the command
+    # what FiLM and the tiled channels are computed from: the task embedding, or "command": the
+    # command heads' two distributions (over picks, over places) side by side, so that a pick and a
+    # place never seen together still condition the detector as the sum of what each did apart
+    condition: str = "embedding"
+
     def __post_init__(self):
         if self.variant not in VARIANTS:
             raise ValueError(f"unknown variant {self.variant!r}; choose from {', '.join(VARIANTS)}")
         if self.video_pool not in VIDEO_POOLS:
             raise ValueError(f"unknown video_pool {self.video_pool!r}; choose from {', '.join(VIDEO_POOLS)}")
+        if self.condition not in CONDITIONS:
+            raise ValueError(f"unknown condition {self.condition!r}; choose from {', '.join(CONDITIONS)}")
         self.anchor_sizes, self.aspect_ratios = tuple(self.anchor_sizes), tuple(self.aspect_ratios)
         self.rpn_train, self.rpn_test = tuple(self.rpn_train), tuple(self.rpn_test)
         self.picks, self.places = tuple(self.picks), tuple(self.places)

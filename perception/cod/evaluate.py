@@ -5,7 +5,11 @@ a true positive if its IoU with a ground-truth box of that class is >= 0.5 (a co
 cube on any free slot has every free slot as a true place), a false positive otherwise; no predicted box is a false negative. Precision@0.5 = TP / (TP + FP), Recall@0.5 =
 TP / (TP + FN), IoU avg = the mean IoU of the top-scoring box with the ground truth over the
 frames where one is predicted. False positives are also counted by phase (reaching: until the
-object is lifted; placing: after).
+object is lifted; placing: after). The same scores are kept apart for each episode's first frame
+(`first_frame`), the arm at home: what a rollout's first policy step is fed, before the agent's
+own arm can show which object it goes for. A detector with command heads is also scored on
+reading each episode's demonstration (`command_read_right`: episodes whose pick, whose place
+its heads name).
 """
 from __future__ import annotations
 
@@ -69,22 +73,25 @@ def top_detections(detection: dict, classes) -> dict[str, tuple[np.ndarray, floa
     return out
 
 
-def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, scores: dict) -> tuple[float, list]:
-    """Detect on agent frames (N, S, S, 3) uint8 and add each frame to `scores`; (seconds spent
-    detecting, each frame's top box per class)."""
+def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, scores: dict,
+                 first: dict | None = None) -> tuple[float, list]:
+    """Detect on agent frames (N, S, S, 3) uint8 and add each frame to `scores`, the first frame
+    to `first` too (where given); (seconds spent detecting, each frame's top box per class)."""
     classes = model.config.classes
     start = time.perf_counter()
     detections = [model.detect(channels_first(img)[None], embedding)[0]
                   for img in images]
     seconds = time.perf_counter() - start
     tops = [top_boxes(det, classes) for det in detections]
-    for top, frame_boxes, frame_labels, phase in zip(tops, boxes, labels, reaching):
+    for k, (top, frame_boxes, frame_labels, phase) in enumerate(zip(tops, boxes, labels, reaching)):
         for name in SCORED:
             if name not in classes:
                 continue
             rows = np.flatnonzero(frame_labels == COD_CLASSES.index(name))
-            if len(rows):
-                scores[name].add(top.get(name), frame_boxes[rows], bool(phase))
+            if not len(rows):
+                continue
+            for kept in (scores, first) if k == 0 and first is not None else (scores,):
+                kept[name].add(top.get(name), frame_boxes[rows], bool(phase))
     return seconds, tops
 
 
@@ -105,8 +112,10 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
     c = model.config
     rng = random.Random(seed)
     scores = {name: ClassScore() for name in SCORED if name in c.classes}
+    first = {name: ClassScore() for name in scores}
     env, env_key = None, None
     detect_s, embed_s, frames = 0.0, 0.0, 0
+    read_right = np.zeros(2, dtype=int)  # episodes whose pick / place the command heads read right
     try:
         for i in range(episodes):
             cubes = tuple(_cube_set(rng)) if env_name == "blocks" else ()
@@ -127,8 +136,10 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
             with torch.inference_mode():
                 embedding = model.embed_demo(channels_first(clip)[None])[0]
             embed_s += time.perf_counter() - start
+            if c.picks:
+                read_right += _command_read_right(model, embedding, variation)
             seconds, tops = score_frames(model, np.asarray(out["images"]), out["boxes"], np.asarray(out["labels"]),
-                                         out["reaching"], embedding, scores)
+                                         out["reaching"], embedding, scores, first)
             detect_s += seconds
             if samples is not None and i == 0:
                 samples.append({"variation": variation, "demo": clip, "frames": out["images"], "top": tops})
@@ -139,11 +150,24 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
         if env is not None:
             env.close()
     result = {name: s.summary() for name, s in scores.items()}
+    result["first_frame"] = {name: s.summary() for name, s in first.items()}
+    if c.picks:
+        result["command_read_right"] = {"pick": int(read_right[0]), "place": int(read_right[1])}
     result.update(ms_per_frame=1000 * detect_s / max(frames, 1), ms_per_demo_embedding=1000 * embed_s / max(episodes, 1),
                   episodes=episodes, frames=frames, env=env_name, seed=seed)
     if variations is not None:
         result["variations"] = variations
     return result
+
+
+def _command_read_right(model, embedding: torch.Tensor, variation: str) -> np.ndarray:
+    """(pick right, place right) as 0 / 1: the command heads' reading of a demonstration embedding."""
+    from perception.cod.train import command_parts
+
+    with torch.inference_mode():
+        pick, place = model.read_command(embedding[None])
+    c = model.config
+    return np.array([c.picks[int(pick)], c.places[int(place)]]) == np.array(command_parts(variation))
 
 
 def draw_variation(rng: random.Random, env_name: str, cubes: tuple[str, ...], chosen: list[str] | None) -> str:

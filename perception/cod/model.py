@@ -10,7 +10,9 @@ of the embedding is also tiled over the last feature map as `embedding_channels`
 and the box head FiLM-modulates each RoI's representation with it (`ConditionedBoxHead`): with
 FiLM on the backbone alone, a detector trained from scratch on this CPU budget learned to ignore
 the demonstration (telling the commanded cube from the others needs colour-selective features
-that only the conditioning itself rewards). The
+that only the conditioning itself rewards). With `condition` "command" FiLM and the tiled
+channels read the command heads' pick and place distributions instead of the embedding
+(`condition`): a bottleneck of what the demonstration picks and where it places. The
 embedding is computed once per demonstration (`embed_demo`) and reused for every agent frame
 conditioned on it (`detect(images, embedding)`), as an episode does. Images are float in [0, 1].
 """
@@ -26,6 +28,9 @@ from torchvision.ops import MultiScaleRoIAlign
 from perception.cod.config import CODConfig
 
 IMAGE_MEAN, IMAGE_STD = (0.5, 0.5, 0.5), (0.25, 0.25, 0.25)
+# FiLM's initial weights: a read command is a few entries in [0, 1], not a wide embedding; at 0.01
+# (or 0.1) the tiny test's command-conditioned detector still ignored it after 200 steps, at 0.3 not
+FILM_INIT_STD = {"embedding": 0.01, "command": 0.3}
 
 
 def norm(channels: int) -> nn.GroupNorm:
@@ -104,11 +109,14 @@ class ConditionedDetector(nn.Module):
         c = config
         self.encoder = AgentEncoder(c.width, c.blocks_per_stage)
         self.video = VideoEncoder(c.width, c.embedding, c.video_pool)
-        self.film = nn.ModuleList(nn.Linear(c.embedding, 2 * w) for w in self.encoder.widths)
+        if c.condition == "command" and not (c.picks and c.places):
+            raise ValueError("condition 'command' needs the command heads' vocabulary (picks and places)")
+        inputs = c.embedding if c.condition == "embedding" else len(c.picks) + len(c.places)
+        self.film = nn.ModuleList(nn.Linear(inputs, 2 * w) for w in self.encoder.widths)
         for layer in self.film:  # start near the identity modulation, with gradients into the video encoder
-            nn.init.normal_(layer.weight, std=0.01)
+            nn.init.normal_(layer.weight, std=FILM_INIT_STD[c.condition])
             nn.init.zeros_(layer.bias)
-        self.tile = nn.Linear(c.embedding, c.embedding_channels) if c.embedding_channels else None
+        self.tile = nn.Linear(inputs, c.embedding_channels) if c.embedding_channels else None
         self.aux_pick, self.aux_place = self._command_heads()  # created in this order: a seed gives the same weights
         self.head = _faster_rcnn(c, self.encoder.widths[-1], c.embedding_channels)
 
@@ -142,13 +150,21 @@ class ConditionedDetector(nn.Module):
         for demonstration embeddings (D, E)."""
         return self.aux_pick(embedding).argmax(1), self.aux_place(embedding).argmax(1)
 
+    def condition(self, embedding: torch.Tensor) -> torch.Tensor:
+        """What FiLM and the tiled channels read (B, inputs): the task embeddings (B, E) themselves,
+        or (`condition` "command") the command heads' pick and place distributions, concatenated."""
+        if self.config.condition == "embedding":
+            return embedding
+        return torch.cat([self.aux_pick(embedding).softmax(1), self.aux_place(embedding).softmax(1)], dim=1)
+
     def features(self, images: torch.Tensor, embedding: torch.Tensor) -> torch.Tensor:
         """The FiLM-conditioned feature map of normalised images (B, 3, H, W), one embedding row each."""
-        film = [layer(embedding).chunk(2, dim=1) for layer in self.film]
+        condition = self.condition(embedding)
+        film = [layer(condition).chunk(2, dim=1) for layer in self.film]
         features = self.encoder(images, film)
         if self.tile is None:
             return features
-        tiled = self.tile(embedding)[:, :, None, None].expand(-1, -1, *features.shape[-2:])
+        tiled = self.tile(condition)[:, :, None, None].expand(-1, -1, *features.shape[-2:])
         return torch.cat([features, tiled], dim=1)
 
     def forward(self, images: torch.Tensor, embedding: torch.Tensor, targets: list[dict] | None = None):

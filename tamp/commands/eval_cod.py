@@ -60,9 +60,13 @@ def run(args) -> int:
           f"{result['ms_per_demo_embedding']:.1f} ms per demonstration")
     print("| class | Precision@0.5 | Recall@0.5 | IoU avg | FP reaching | FP placing |")
     print("|---|---|---|---|---|---|")
-    for name in ("target", "target-place"):
-        if name in result:
-            r = result[name]
-            print(f"| {name} | {r['precision@0.5']:.3f} | {r['recall@0.5']:.3f} | {r['iou_avg']:.3f} | "
-                  f"{r['false_positives_reaching']} | {r['false_positives_placing']} |")
+    rows = [(name, result[name]) for name in ("target", "target-place") if name in result]
+    rows += [(f"{name}, first frame (arm at home)", r) for name, r in result["first_frame"].items()]
+    for name, r in rows:
+        print(f"| {name} | {r['precision@0.5']:.3f} | {r['recall@0.5']:.3f} | {r['iou_avg']:.3f} | "
+              f"{r['false_positives_reaching']} | {r['false_positives_placing']} |")
+    if "command_read_right" in result:
+        read = result["command_read_right"]
+        print(f"command heads: pick read right in {read['pick']}, place in {read['place']} of {result['episodes']} "
+              "demonstrations")
     return SUCCESS

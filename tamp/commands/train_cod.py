@@ -10,7 +10,7 @@ from tamp.exitcodes import SUCCESS
 
 
 def add_parser(sub) -> None:
-    from perception.cod.config import CODConfig, VARIANTS, VIDEO_POOLS
+    from perception.cod.config import CONDITIONS, CODConfig, VARIANTS, VIDEO_POOLS
     from skills.sim import ENVS
 
     d = CODConfig()
@@ -45,6 +45,9 @@ def add_parser(sub) -> None:
                    help="how the demonstration encoder pools over time and space (default: max, or --init-from's)")
     p.add_argument("--reinit-video", action="store_true",
                    help="with --init-from: fresh weights for the demonstration encoder and the command heads")
+    p.add_argument("--condition", choices=list(CONDITIONS), default=None,
+                   help="what conditions the detector: the demonstration's embedding, or the command heads' "
+                        "pick and place distributions read from it (default: embedding, or --init-from's)")
     p.add_argument("--command-epochs", type=non_negative(int), default=0, metavar="N",
                    help="first train the demonstration encoder alone for N passes on what each command picks and places")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
@@ -81,7 +84,8 @@ def run(args) -> int:
     apply_verbose(args)
     holdout = holdout_variations(args.env, args.holdout_variations)
     episodes = data.check_datasets(args.data, args.env)
-    model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size)
+    model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size,
+                          condition=args.condition or "embedding")
     start = None
     if args.init_from is not None:  # checked before any rendering
         start, _ = load_detector(args.init_from, args.env)
@@ -89,6 +93,9 @@ def run(args) -> int:
         theirs = (start.config.variant, start.config.width, start.config.image_size)
         if ours != theirs:
             raise UsageError(f"--init-from {args.init_from}: variant, width, image size {theirs}, not {ours}")
+        if args.condition not in (None, start.config.condition):
+            raise UsageError(f"--init-from {args.init_from}: conditioned on its {start.config.condition}, "
+                             f"not --condition {args.condition}")
         model_cfg = start.config
     model_cfg = replace(model_cfg, video_pool=args.video_pool or _pool_of(start, args))
     if start is not None and model_cfg.video_pool != start.config.video_pool and not args.reinit_video:
