@@ -100,9 +100,8 @@ def test_a_detector_conditioned_on_the_read_command_learns_the_same_task():
     model, frames, _ = train_tiny(condition="command")
     with torch.no_grad():
         condition = model.condition(model.embed_demo(torch.cat([clip(frames, 0), clip(frames, 1)])))
-    assert condition.shape == (2, 3)  # 2 picks, 1 place: the heads' distributions side by side
-    assert torch.allclose(condition[:, :2].sum(1), torch.ones(2)) and torch.allclose(condition[:, 2], torch.ones(2))
-    assert model.film[0].in_features == 3
+    assert condition.shape == (2, 3) and model.film[0].in_features == 3  # 2 picks, 1 place side by side
+    assert condition[:, :2].argmax(1).tolist() == [1, 0]  # the red clip read as red, the blue one as blue
     assert_target_follows_the_demonstration(model, frames)
     with pytest.raises(ValueError, match="needs the command heads' vocabulary"):
         tiny_model(condition="command", picks=(), places=())
@@ -450,10 +449,19 @@ def test_a_place_counts_when_it_overlaps_any_of_its_true_boxes():
     assert s["precision@0.5"] == 0.5 and s["recall@0.5"] == 0.5 and s["iou_avg"] == 0.5
 
 
-def test_the_first_frame_is_scored_apart_as_well_as_with_the_rest():
+def test_the_command_heads_reading_counts_the_pick_and_the_place_apart():
     from types import SimpleNamespace
 
-    import torch
+    from perception.cod.evaluate import _command_read_right
+
+    model = SimpleNamespace(config=SimpleNamespace(picks=("blue_box", "red_box"), places=("bin0", "bin1")),
+                            read_command=lambda e: (torch.tensor([1]), torch.tensor([0])))  # red_box, bin0
+    assert _command_read_right(model, torch.zeros(4), "pick-place/red_box/bin1").tolist() == [1, 0]
+    assert _command_read_right(model, torch.zeros(4), "pick-place/blue_box/bin0").tolist() == [0, 1]
+
+
+def test_the_first_frame_is_scored_apart_as_well_as_with_the_rest():
+    from types import SimpleNamespace
 
     from perception.cod.config import COD_CLASSES
     from perception.cod.evaluate import ClassScore, score_frames

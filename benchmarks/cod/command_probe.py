@@ -11,7 +11,7 @@ With `--holdout-variations` (pick-place) the held-out demonstrations are those o
 variations in the --train datasets, trained on never: whether the encoder reads a pick and a
 place it has seen, only not together (the thesis' generalisation test, Table 3.12):
 
-    python benchmarks/cod/command_probe.py --pools mean max --train runs/cod-pick-place/panda.hdf5 \
+    python benchmarks/cod/command_probe.py --pools mean max --train runs/cod-pick-place/panda.hdf5 \\
         --holdout-variations 1,6,11,16
 
 Clips are rendered (or read from --cache, the cache `tamp train-cod` uses) at the detector's
@@ -61,6 +61,8 @@ def main() -> None:
     parser.add_argument("--holdout-variations", default="", metavar="SPEC",
                         help="(pick-place) hold out these variations of the --train datasets instead of --test")
     parser.add_argument("--pools", nargs="+", default=["mean", "max"])
+    parser.add_argument("--clip-frames", type=int, default=None, metavar="K",
+                        help="read only the first K frames of each clip (e.g. 2: the pick shown, the place not yet)")
     parser.add_argument("--epochs", type=int, default=30)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--cache", type=Path, default=Path("runs/cod-frames"))
@@ -86,12 +88,16 @@ def main() -> None:
             held = np.isin(train_keys, holdout_variations("pick-place", args.holdout_variations))
         except UsageError as e:
             parser.error(str(e))
+        if not held.any():
+            parser.error(f"--holdout-variations {args.holdout_variations}: no demonstration of the --train data")
         test_clips, test_keys = train_clips[held], train_keys[held]
         train_clips, train_keys = train_clips[~held], train_keys[~held]
+    if args.clip_frames:
+        train_clips, test_clips = train_clips[:, :args.clip_frames], test_clips[:, :args.clip_frames]
     parts = {command_parts(v) for v in np.concatenate([train_keys, test_keys])}
     picks, places = {p for p, _ in parts}, {q for _, q in parts}
-    print(f"{len(train_clips)} training and {len(test_clips)} held-out demonstrations, {args.epochs} epochs, "
-          f"seed {args.seed}\n")
+    print(f"{len(train_clips)} training and {len(test_clips)} held-out demonstrations of {train_clips.shape[1]} "
+          f"frames, {args.epochs} epochs, seed {args.seed}\n")
     print("| video pool | pick, held out | place, held out | pick, training | place, training | seconds |\n"
           "|---|---|---|---|---|---|")
     for pool in args.pools:

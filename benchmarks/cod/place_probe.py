@@ -18,23 +18,17 @@ import numpy as np
 def probe_episode(model, seed: int) -> dict:
     """One fresh episode of seed `seed`: its command, place IoU and false positives, and the
     command head's pick and place read from its demonstration clip."""
-    import torch
-
     from perception.cod.evaluate import evaluate
     from perception.cod.train import command_parts
-    from perception.pixels import channels_first
 
     samples: list = []
     result = evaluate(model, "blocks", 1, seed, samples=samples)
-    sample, place = samples[0], result["target-place"]
-    with torch.no_grad():
-        embedding = model.embed_demo(channels_first(sample["demo"][None]))
-        read_pick, read_place = model.read_command(embedding)
+    sample, place, read = samples[0], result["target-place"], result["command_read_right"]
     command = command_parts(sample["variation"])
     return {"variation": sample["variation"], "kind": "slot" if command[1] == "slot" else "cube",
             "place_iou": place["iou_avg"], "frames": place["frames"],
             "false_positives": place["false_positives_reaching"] + place["false_positives_placing"],
-            "read_right": (model.config.picks[int(read_pick)], model.config.places[int(read_place)]) == command}
+            "read_right": read["pick"] == read["place"] == 1}
 
 
 def summary_rows(episodes: list[dict]) -> list[str]:

@@ -98,7 +98,8 @@ def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, 
 def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int = 8, progress=None,
              samples: list | None = None, variations: list[str] | None = None) -> dict:
     """Fresh episodes (seeds from `seed`, scenes unseen in training), each scored against a fresh
-    demonstration of its command; per class metrics, ms per frame and per demo embedding. Each
+    demonstration of its command; per class metrics (and `first_frame`: the same on each episode's
+    first frame), `command_read_right` (with command heads), ms per frame and per demo embedding. Each
     episode's command is drawn from `variations` (pick-place keys; None: every variation of the
     env, for blocks of each episode's random cube set). The first episode's demonstration clip,
     frames and top boxes are appended to `samples` (a list). ValueError for `variations` of blocks."""
@@ -115,6 +116,7 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
     first = {name: ClassScore() for name in scores}
     env, env_key = None, None
     detect_s, embed_s, frames = 0.0, 0.0, 0
+    heads = bool(c.picks and c.places)
     read_right = np.zeros(2, dtype=int)  # episodes whose pick / place the command heads read right
     try:
         for i in range(episodes):
@@ -136,7 +138,7 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
             with torch.inference_mode():
                 embedding = model.embed_demo(channels_first(clip)[None])[0]
             embed_s += time.perf_counter() - start
-            if c.picks:
+            if heads:
                 read_right += _command_read_right(model, embedding, variation)
             seconds, tops = score_frames(model, np.asarray(out["images"]), out["boxes"], np.asarray(out["labels"]),
                                          out["reaching"], embedding, scores, first)
@@ -151,7 +153,7 @@ def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int =
             env.close()
     result = {name: s.summary() for name, s in scores.items()}
     result["first_frame"] = {name: s.summary() for name, s in first.items()}
-    if c.picks:
+    if heads:
         result["command_read_right"] = {"pick": int(read_right[0]), "place": int(read_right[1])}
     result.update(ms_per_frame=1000 * detect_s / max(frames, 1), ms_per_demo_embedding=1000 * embed_s / max(episodes, 1),
                   episodes=episodes, frames=frames, env=env_name, seed=seed)

@@ -28,8 +28,9 @@ from torchvision.ops import MultiScaleRoIAlign
 from perception.cod.config import CODConfig
 
 IMAGE_MEAN, IMAGE_STD = (0.5, 0.5, 0.5), (0.25, 0.25, 0.25)
-# FiLM's initial weights: a read command is a few entries in [0, 1], not a wide embedding; at 0.01
-# (or 0.1) the tiny test's command-conditioned detector still ignored it after 200 steps, at 0.3 not
+# FiLM's initial weights: a read command is a few entries in [0, 1], not a wide embedding. The tiny
+# test's command-conditioned detector (tests/test_cod.py) still ignored it after 200 steps at 0.01
+# and after 100 at 0.1 (2 seeds); at 0.3 it followed the demonstration within 100 (2 seeds)
 FILM_INIT_STD = {"embedding": 0.01, "command": 0.3}
 
 
