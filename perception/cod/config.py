@@ -42,6 +42,7 @@ class CODConfig:
     # what FiLM and the tiled channels are computed from: the task embedding, or "command": the
     # command heads' two distributions (over picks, over places) side by side, so that a pick and a
     # place never seen together still condition the detector as the sum of what each did apart
+    # (on the held-out pick-place pairs it did not help: benchmarks/cod/README.md, "Why: ...")
     condition: str = "embedding"
 
     def __post_init__(self):
