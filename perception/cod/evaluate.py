@@ -83,16 +83,19 @@ def score_frames(model, images: np.ndarray, boxes, labels, reaching, embedding, 
                   for img in images]
     seconds = time.perf_counter() - start
     tops = [top_boxes(det, classes) for det in detections]
-    for k, (top, frame_boxes, frame_labels, phase) in enumerate(zip(tops, boxes, labels, reaching)):
-        for name in SCORED:
-            if name not in classes:
-                continue
-            rows = np.flatnonzero(frame_labels == COD_CLASSES.index(name))
-            if not len(rows):
-                continue
-            for kept in (scores, first) if k == 0 and first is not None else (scores,):
-                kept[name].add(top.get(name), frame_boxes[rows], bool(phase))
+    for frame in zip(tops, boxes, labels, reaching):
+        _add_frame(scores, *frame)
+    if first is not None and len(tops):
+        _add_frame(first, tops[0], boxes[0], labels[0], reaching[0])
     return seconds, tops
+
+
+def _add_frame(scores: dict, top: dict, frame_boxes, frame_labels, reaching) -> None:
+    """Score one frame's top boxes (class name -> box) into `scores` (class name -> ClassScore)."""
+    for name, score in scores.items():
+        rows = np.flatnonzero(frame_labels == COD_CLASSES.index(name))
+        if len(rows):
+            score.add(top.get(name), frame_boxes[rows], bool(reaching))
 
 
 def evaluate(model, env_name: str, episodes: int, seed: int, agent_frames: int = 8, progress=None,

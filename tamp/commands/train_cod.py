@@ -85,7 +85,7 @@ def run(args) -> int:
     holdout = holdout_variations(args.env, args.holdout_variations)
     episodes = data.check_datasets(args.data, args.env)
     model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size,
-                          condition=args.condition or "embedding")
+                          **({"condition": args.condition} if args.condition else {}))
     start = None
     if args.init_from is not None:  # checked before any rendering
         start, _ = load_detector(args.init_from, args.env)
