@@ -107,6 +107,38 @@ def test_a_detector_conditioned_on_the_read_command_learns_the_same_task():
         tiny_model(condition="command", picks=(), places=())
 
 
+def test_a_split_detector_reads_the_pick_off_the_first_frames_and_its_target_classes_ignore_the_place():
+    model = tiny_model(condition="split", pick_frames=2).eval()
+    frames = synthetic_frames(2)
+    demo = clip(frames, 0)
+    later = demo.clone()
+    later[:, 2:] = 1.0 - later[:, 2:]  # frames after the grasp changed
+    with torch.no_grad():
+        a, b = model.embed_demo(demo), model.embed_demo(later)
+        assert a.shape == (1, 32)  # the pick's embedding, then the place's
+        assert torch.equal(a[:, :16], b[:, :16]) and not torch.allclose(a[:, 16:], b[:, 16:])
+        images = model.head.transform(list(image(frames, 0)))[0].tensors
+        proposals = [torch.tensor([[8.0, 8, 24, 24], [36, 36, 52, 52], [4, 30, 30, 60]])]
+        logits = []
+        for embedding in (a, b):
+            maps = {"0": model.features(images, embedding)}
+            roi = model.head.roi_heads
+            logits.append(roi.box_predictor(roi.box_head(roi.box_roi_pool(maps, proposals, [(64, 64)])))[0])
+    assert logits[0].shape == (3, 5)
+    assert torch.equal(logits[0][:, :3], logits[1][:, :3])  # background, target, no-target: the pick's alone
+    assert not torch.allclose(logits[0][:, 3:], logits[1][:, 3:])  # the place classes read the place
+    with pytest.raises(ValueError, match="pick_frames"):
+        tiny_model(condition="split", pick_frames=5)
+    with pytest.raises(ValueError, match="variant cod"):
+        tiny_model(condition="split", variant="ctod")
+
+
+def test_a_split_detector_learns_the_same_task():
+    model, frames, losses = train_tiny(condition="split")
+    assert np.mean(losses[-5:]) < 0.5 * np.mean(losses[:3])
+    assert_target_follows_the_demonstration(model, frames)
+
+
 def assert_target_follows_the_demonstration(model, frames):
     tops = []
     for k in (0, 1):
@@ -260,6 +292,10 @@ def test_train_cod_refuses_a_dataset_of_the_other_env(tmp_path, capsys):
                  "--image-size", "64", "--condition", "command"])
     err = capsys.readouterr().err
     assert code == USAGE and "conditioned on its embedding, not --condition command" in err and err.count("\n") == 1
+    code = main(["train-cod", "--env", "pick-place", "--data", str(tmp_path / "pp.hdf5"), "--out", str(tmp_path / "m"),
+                 "--cache", str(tmp_path / "cache"), "--variant", "ctod", "--condition", "split"])
+    err = capsys.readouterr().err
+    assert code == USAGE and "--condition split" in err and err.count("\n") == 1
 
 
 @pytest.mark.parametrize("goal, message", [("pink on red", "no block 'pink'"), ("red on red", "on itself"),

@@ -12,8 +12,13 @@ FiLM on the backbone alone, a detector trained from scratch on this CPU budget l
 the demonstration (telling the commanded cube from the others needs colour-selective features
 that only the conditioning itself rewards). With `condition` "command" FiLM and the tiled
 channels read the command heads' pick and place distributions instead of the embedding
-(`condition`): a bottleneck of what the demonstration picks and where it places. The
-embedding is computed once per demonstration (`embed_demo`) and reused for every agent frame
+(`condition`): a bottleneck of what the demonstration picks and where it places. With
+`condition` "split" the embedding is two side by side: the pick's, of the clip's first
+`pick_frames` frames (the grasp, before the place comes into view), and the place's, of all; the
+backbone's FiLM and the target classes read the first alone, the place classes the second alone
+(`SplitBoxHead`), so that a pick and a place never seen together in training are each read as
+they were apart (a whole-clip embedding learns that a place seen argues against the picks it
+never followed: benchmarks/cod/README.md). The embedding is computed once per demonstration (`embed_demo`) and reused for every agent frame
 conditioned on it (`detect(images, embedding)`), as an episode does. Images are float in [0, 1].
 """
 from __future__ import annotations
@@ -31,7 +36,7 @@ IMAGE_MEAN, IMAGE_STD = (0.5, 0.5, 0.5), (0.25, 0.25, 0.25)
 # FiLM's initial weights: a read command is a few entries in [0, 1], not a wide embedding. The tiny
 # test's command-conditioned detector (tests/test_cod.py) still ignored it after 200 steps at 0.01
 # and after 100 at 0.1 (2 seeds); at 0.3 it followed the demonstration within 100 (2 seeds)
-FILM_INIT_STD = {"embedding": 0.01, "command": 0.3}
+FILM_INIT_STD = {"embedding": 0.01, "command": 0.3, "split": 0.01}
 
 
 def norm(channels: int) -> nn.GroupNorm:
@@ -112,21 +117,33 @@ class ConditionedDetector(nn.Module):
         self.video = VideoEncoder(c.width, c.embedding, c.video_pool)
         if c.condition == "command" and not (c.picks and c.places):
             raise ValueError("condition 'command' needs the command heads' vocabulary (picks and places)")
-        inputs = c.embedding if c.condition == "embedding" else len(c.picks) + len(c.places)
+        inputs = len(c.picks) + len(c.places) if c.condition == "command" else c.embedding
         self.film = nn.ModuleList(nn.Linear(inputs, 2 * w) for w in self.encoder.widths)
         for layer in self.film:  # start near the identity modulation, with gradients into the video encoder
             nn.init.normal_(layer.weight, std=FILM_INIT_STD[c.condition])
             nn.init.zeros_(layer.bias)
         self.tile = nn.Linear(inputs, c.embedding_channels) if c.embedding_channels else None
         self.aux_pick, self.aux_place = self._command_heads()  # created in this order: a seed gives the same weights
-        self.head = _faster_rcnn(c, self.encoder.widths[-1], c.embedding_channels)
+        tiles = c.embedding_channels
+        if c.condition == "split":  # created after the others: an "embedding" detector's weights stay as they were
+            self.video_pick = VideoEncoder(c.width, c.embedding, c.video_pool)
+            self.tile_place = nn.Linear(c.embedding, c.embedding_channels) if c.embedding_channels else None
+            tiles *= 2
+        self.head = _faster_rcnn(c, self.encoder.widths[-1], tiles)
 
     def reset_video(self) -> None:
-        """Fresh weights (from torch's global seed) for the video encoder and the command heads,
+        """Fresh weights (from torch's global seed) for the video encoder(s) and the command heads,
         the rest kept: to relearn the task embedding, e.g. with another `video_pool`."""
         c = self.config
         self.video = VideoEncoder(c.width, c.embedding, c.video_pool)
         self.aux_pick, self.aux_place = self._command_heads()
+        if c.condition == "split":
+            self.video_pick = VideoEncoder(c.width, c.embedding, c.video_pool)
+
+    def video_parameters(self) -> list[nn.Parameter]:
+        """The parameters of the demonstration encoder(s) and the command heads."""
+        parts = [self.video, self.aux_pick, self.aux_place] + ([self.video_pick] if self.config.condition == "split" else [])
+        return [p for part in parts for p in part.parameters()]
 
     def _command_heads(self) -> tuple[nn.Linear | None, nn.Linear | None]:
         c = self.config
@@ -134,38 +151,53 @@ class ConditionedDetector(nn.Module):
                 nn.Linear(c.embedding, len(c.places)) if c.places else None)
 
     def embed_demo(self, frames: torch.Tensor) -> torch.Tensor:
-        """Task embeddings (D, E) of demonstrations (D, T, 3, h, w) in [0, 1]."""
-        frames = (frames - 0.5) / 0.25
-        return self.video(frames.permute(0, 2, 1, 3, 4))
+        """Task embeddings (D, E) of demonstrations (D, T, 3, h, w) in [0, 1]; (D, 2E) with
+        `condition` "split": the pick's embedding, then the place's (`pick_and_place`)."""
+        clips = ((frames - 0.5) / 0.25).permute(0, 2, 1, 3, 4)
+        if self.config.condition != "split":
+            return self.video(clips)
+        return torch.cat([self.video_pick(clips[:, :, :self.config.pick_frames]), self.video(clips)], dim=1)
+
+    def pick_and_place(self, embedding: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """What the pick and what the place are read from: the two halves of a split embedding,
+        else the embedding (D, E) twice."""
+        return embedding.chunk(2, dim=1) if self.config.condition == "split" else (embedding, embedding)
 
     def command_loss(self, embedding: torch.Tensor, picks: torch.Tensor, places: torch.Tensor) -> torch.Tensor:
         """Auxiliary loss: cross-entropy of the commanded pick and place (indices into config.picks /
         config.places) predicted from demonstration embeddings (D, E); 0 without the heads."""
         if self.aux_pick is None:
             return embedding.new_zeros(())
-        return (nn.functional.cross_entropy(self.aux_pick(embedding), picks)
-                + nn.functional.cross_entropy(self.aux_place(embedding), places))
+        pick, place = self.pick_and_place(embedding)
+        return (nn.functional.cross_entropy(self.aux_pick(pick), picks)
+                + nn.functional.cross_entropy(self.aux_place(place), places))
 
     def read_command(self, embedding: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """The (pick, place) indices into config.picks / config.places that the command heads name
         for demonstration embeddings (D, E)."""
-        return self.aux_pick(embedding).argmax(1), self.aux_place(embedding).argmax(1)
+        pick, place = self.pick_and_place(embedding)
+        return self.aux_pick(pick).argmax(1), self.aux_place(place).argmax(1)
 
     def condition(self, embedding: torch.Tensor) -> torch.Tensor:
         """What FiLM and the tiled channels read (B, inputs): the task embeddings (B, E) themselves,
-        or (`condition` "command") the command heads' pick and place distributions, concatenated."""
-        if self.config.condition == "embedding":
-            return embedding
-        return torch.cat([self.aux_pick(embedding).softmax(1), self.aux_place(embedding).softmax(1)], dim=1)
+        (`condition` "command") the command heads' pick and place distributions, concatenated, or
+        ("split") the pick's embedding."""
+        if self.config.condition == "command":
+            return torch.cat([self.aux_pick(embedding).softmax(1), self.aux_place(embedding).softmax(1)], dim=1)
+        return self.pick_and_place(embedding)[0]
 
     def features(self, images: torch.Tensor, embedding: torch.Tensor) -> torch.Tensor:
-        """The FiLM-conditioned feature map of normalised images (B, 3, H, W), one embedding row each."""
+        """The FiLM-conditioned feature map of normalised images (B, 3, H, W), one embedding row each,
+        with the tiled channels (split: the pick's, then the place's) after the visual ones."""
         condition = self.condition(embedding)
         film = [layer(condition).chunk(2, dim=1) for layer in self.film]
         features = self.encoder(images, film)
         if self.tile is None:
             return features
-        tiled = self.tile(condition)[:, :, None, None].expand(-1, -1, *features.shape[-2:])
+        tiles = [self.tile(condition)]
+        if self.config.condition == "split":
+            tiles.append(self.tile_place(self.pick_and_place(embedding)[1]))
+        tiled = torch.cat(tiles, dim=1)[:, :, None, None].expand(-1, -1, *features.shape[-2:])
         return torch.cat([features, tiled], dim=1)
 
     def forward(self, images: torch.Tensor, embedding: torch.Tensor, targets: list[dict] | None = None):
@@ -221,19 +253,69 @@ class ConditionedBoxHead(nn.Module):
         return torch.relu(self.fc7(h * (1 + gamma) + beta))
 
 
+class SplitBoxHead(nn.Module):
+    """The box head of `condition` "split": pooled RoI features (R, C + 2K, r, r), the visual
+    channels, then K tiled from the pick's embedding and K from the place's. One hidden layer of
+    the visual features, then three representations side by side (R, 3 * hidden): unmodulated
+    (background and the box regression), FiLM-modulated by the pick (target / no-target) and by
+    the place (target-place / no-target-place); `SplitPredictor` reads each class off its own."""
+
+    def __init__(self, channels: int, embedding_channels: int, roi_size: int, hidden: int):
+        super().__init__()
+        self.visual, self.tiles = channels, embedding_channels
+        self.fc6 = nn.Linear(channels * roi_size ** 2, hidden)
+        self.fc7 = nn.Linear(hidden, hidden)
+        self.film_pick = nn.Linear(embedding_channels, 2 * hidden)
+        self.film_place = nn.Linear(embedding_channels, 2 * hidden)
+
+    def forward(self, x):
+        v, k = self.visual, self.tiles
+        h = torch.relu(self.fc6(x[:, :v].flatten(1)))
+        out = [torch.relu(self.fc7(h))]
+        for film, condition in ((self.film_pick, x[:, v:v + k]), (self.film_place, x[:, v + k:])):
+            gamma, beta = film(condition.mean(dim=(2, 3))).chunk(2, dim=1)
+            out.append(torch.relu(self.fc7(h * (1 + gamma) + beta)))
+        return torch.cat(out, dim=1)
+
+
+class SplitPredictor(nn.Module):
+    """Class logits and box deltas of `SplitBoxHead`'s three representations (R, 3 * hidden):
+    background from the unmodulated one, COD_CLASSES' two target classes from the pick's, its two
+    place classes from the place's, every class's box deltas from the unmodulated one."""
+
+    def __init__(self, hidden: int, classes: int):
+        super().__init__()
+        self.hidden = hidden
+        self.background, self.target, self.place = nn.Linear(hidden, 1), nn.Linear(hidden, 2), nn.Linear(hidden, 2)
+        self.bbox_pred = nn.Linear(hidden, 4 * classes)
+
+    def forward(self, x):
+        visual, pick, place = x.split(self.hidden, dim=1)
+        logits = torch.cat([self.background(visual), self.target(pick), self.place(place)], dim=1)
+        return logits, self.bbox_pred(visual)
+
+
+def _box_head(c: CODConfig, channels: int, embedding_channels: int) -> tuple[nn.Module, nn.Module]:
+    """(box head, box predictor): conditioned when the feature map carries tiled channels, split
+    by command part with `condition` "split" (then `embedding_channels` counts both parts' tiles)."""
+    classes = len(c.classes) + 1  # + background
+    if c.condition == "split" and embedding_channels:
+        return SplitBoxHead(channels, embedding_channels // 2, c.roi_size, c.box_head), SplitPredictor(c.box_head, classes)
+    head = (ConditionedBoxHead(channels, embedding_channels, c.roi_size, c.box_head) if embedding_channels
+            else TwoMLPHead(channels * c.roi_size ** 2, c.box_head))
+    return head, FastRCNNPredictor(c.box_head, classes)
+
+
 def _faster_rcnn(c: CODConfig, channels: int, embedding_channels: int) -> FasterRCNN:
     """torchvision's Faster R-CNN parts sized for small images: one feature map, a small box head
-    (conditioned when the feature map carries the tiled embedding)."""
+    (`_box_head`)."""
     anchors = AnchorGenerator(sizes=(c.anchor_sizes,), aspect_ratios=(c.aspect_ratios,))
     roi_pool = MultiScaleRoIAlign(featmap_names=["0"], output_size=c.roi_size, sampling_ratio=2)
-    classes = len(c.classes) + 1  # + background
+    box_head, box_predictor = _box_head(c, channels, embedding_channels)
     return FasterRCNN(
         _FeatureMapBackbone(channels + embedding_channels), num_classes=None, min_size=c.image_size, max_size=c.image_size,
         image_mean=list(IMAGE_MEAN), image_std=list(IMAGE_STD), rpn_anchor_generator=anchors,
-        box_roi_pool=roi_pool,
-        box_head=(ConditionedBoxHead(channels, embedding_channels, c.roi_size, c.box_head) if embedding_channels
-                  else TwoMLPHead(channels * c.roi_size ** 2, c.box_head)),
-        box_predictor=FastRCNNPredictor(c.box_head, classes),
+        box_roi_pool=roi_pool, box_head=box_head, box_predictor=box_predictor,
         rpn_pre_nms_top_n_train=c.rpn_train[0], rpn_post_nms_top_n_train=c.rpn_train[1],
         rpn_pre_nms_top_n_test=c.rpn_test[0], rpn_post_nms_top_n_test=c.rpn_test[1],
         box_detections_per_img=c.detections_per_image, box_score_thresh=0.01,

@@ -114,8 +114,7 @@ def train_commands(model: ConditionedDetector, clips: np.ndarray, variations, cf
     `cfg.seed`; returns each pass's mean loss."""
     from tqdm import tqdm
 
-    params = [*model.video.parameters(), *model.aux_pick.parameters(), *model.aux_place.parameters()]
-    opt = torch.optim.AdamW(params, lr=cfg.command_lr, weight_decay=cfg.weight_decay, foreach=True)
+    opt = torch.optim.AdamW(model.video_parameters(), lr=cfg.command_lr, weight_decay=cfg.weight_decay, foreach=True)
     rng = np.random.default_rng([cfg.seed, 2 * 10**6])
     picks, places = command_targets(model.config, variations)
     losses = []

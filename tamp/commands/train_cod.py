@@ -46,8 +46,10 @@ def add_parser(sub) -> None:
     p.add_argument("--reinit-video", action="store_true",
                    help="with --init-from: fresh weights for the demonstration encoder and the command heads")
     p.add_argument("--condition", choices=list(CONDITIONS), default=None,
-                   help="what conditions the detector: the demonstration's embedding, or the command heads' "
-                        "pick and place distributions read from it (default: embedding, or --init-from's)")
+                   help="what conditions the detector: the demonstration's embedding, the command heads' "
+                        "pick and place distributions read from it, or (split, cod only) a pick embedding of the "
+                        "clip's first frames for the target classes and a place embedding for the place classes "
+                        "(default: embedding, or --init-from's)")
     p.add_argument("--command-epochs", type=non_negative(int), default=0, metavar="N",
                    help="first train the demonstration encoder alone for N passes on what each command picks and places")
     p.add_argument("--no-resume", action="store_true", help="start afresh even if OUT holds a training state")
@@ -84,6 +86,8 @@ def run(args) -> int:
     apply_verbose(args)
     holdout = holdout_variations(args.env, args.holdout_variations)
     episodes = data.check_datasets(args.data, args.env)
+    if args.condition == "split" and args.variant != "cod":
+        raise UsageError(f"--condition split: conditions the place classes apart, which --variant {args.variant} has not")
     model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size,
                           **({"condition": args.condition} if args.condition else {}))
     start = None
