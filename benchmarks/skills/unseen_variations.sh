@@ -16,6 +16,8 @@
 # rollout's number, not the run). Resumable: rerun after a kill (a finished step is skipped; the
 # trainers resume their own runs; the markers are files in OUT_PREFIX-results).
 #   bash benchmarks/skills/unseen_variations.sh OUT_PREFIX COD_DATA_DIR POLICY_DATASET...
+# COD_OPTIONS (default "--video-pool mean", the shipped detector's) are the detector's training
+# options, e.g. COD_OPTIONS="--video-pool max --condition split" for the split-conditioned one.
 # e.g. bash benchmarks/skills/unseen_variations.sh runs/pp-unseen runs/cod-pick-place \
 #        runs/occp-pick-place-data/ur5e-noise-0.hdf5 runs/occp-pick-place-data/ur5e-noise-1.hdf5 \
 #        runs/occp-pick-place-data/panda.hdf5
@@ -27,6 +29,7 @@ fi
 prefix=$1 cod_data=$2
 shift 2
 holdout=${HOLDOUT:-1,6,11,16}
+read -r -a cod_options <<< "${COD_OPTIONS:---video-pool mean}"
 # the indices of the held-out and of the seen variations (exit 2 for an unknown one)
 ids=$(python -c "
 import sys
@@ -47,6 +50,11 @@ if [[ -e "$results/holdout" && "$(cat "$results/holdout")" != "$holdout" ]]; the
     exit 2
 fi
 echo "$holdout" > "$results/holdout"
+if [[ -e "$results/cod-options" && "$(cat "$results/cod-options")" != "${cod_options[*]}" ]]; then
+    echo "error: $prefix's detector was trained with $(cat "$results/cod-options"), not ${cod_options[*]}: use another OUT_PREFIX" >&2
+    exit 2
+fi
+echo "${cod_options[*]}" > "$results/cod-options"
 step() {  # NAME COMMAND...: run COMMAND unless its marker exists, then create it
     local marker=$results/.done-$1
     shift
@@ -56,7 +64,7 @@ step() {  # NAME COMMAND...: run COMMAND unless its marker exists, then create i
 }
 step cod-trained tamp train-cod --env pick-place --data "$cod_data/ur5e.hdf5" "$cod_data/panda.hdf5" \
     --holdout-variations "$holdout" --out "$cod" --epochs 10 --agent-frames 8 --cache runs/cod-frames \
-    --video-pool mean --render-workers 2
+    "${cod_options[@]}" --render-workers 2
 score_cod() {  # MODEL VARIATIONS
     step "cod-scored-$(basename "$1")-${2//,/-}" python benchmarks/cod/run.py --model "$1" --env pick-place \
         --episodes 60 --scenes 0 --seed 2 --variations "$2"
