@@ -107,7 +107,7 @@ def test_a_detector_conditioned_on_the_read_command_learns_the_same_task():
         tiny_model(condition="command", picks=(), places=())
 
 
-def test_a_split_detector_reads_the_pick_off_the_first_frames_and_its_target_classes_ignore_the_place():
+def test_a_split_detector_reads_the_pick_off_the_first_frames_and_its_target_classes_ignore_the_place(tmp_path):
     model = tiny_model(condition="split", pick_frames=2).eval()
     frames = synthetic_frames(2)
     demo = clip(frames, 0)
@@ -117,6 +117,8 @@ def test_a_split_detector_reads_the_pick_off_the_first_frames_and_its_target_cla
         a, b = model.embed_demo(demo), model.embed_demo(later)
         assert a.shape == (1, 32)  # the pick's embedding, then the place's
         assert torch.equal(a[:, :16], b[:, :16]) and not torch.allclose(a[:, 16:], b[:, 16:])
+        b = a.clone()
+        b[:, 16:] += 3.0  # another place, the same pick
         images = model.head.transform(list(image(frames, 0)))[0].tensors
         proposals = [torch.tensor([[8.0, 8, 24, 24], [36, 36, 52, 52], [4, 30, 30, 60]])]
         logits = []
@@ -126,11 +128,18 @@ def test_a_split_detector_reads_the_pick_off_the_first_frames_and_its_target_cla
             logits.append(roi.box_predictor(roi.box_head(roi.box_roi_pool(maps, proposals, [(64, 64)])))[0])
     assert logits[0].shape == (3, 5)
     assert torch.equal(logits[0][:, :3], logits[1][:, :3])  # background, target, no-target: the pick's alone
-    assert not torch.allclose(logits[0][:, 3:], logits[1][:, 3:])  # the place classes read the place
+    assert (logits[0][:, 3:] - logits[1][:, 3:]).abs().max() > 1e-3  # the place classes read the place
+    save_detector(model, tmp_path / "split", {"env": "pick-place"})
+    again, _ = load_detector(tmp_path / "split", "pick-place")
+    x = torch.cat([image(frames, 0), image(frames, 1)])
+    assert torch.equal(again.embed_demo(demo), a)
+    for d, e in zip(model.detect(x, a[0]), again.detect(x, a[0])):
+        assert torch.equal(d["boxes"], e["boxes"]) and torch.equal(d["scores"], e["scores"])
     with pytest.raises(ValueError, match="pick_frames"):
         tiny_model(condition="split", pick_frames=5)
-    with pytest.raises(ValueError, match="variant cod"):
-        tiny_model(condition="split", variant="ctod")
+    for bad in (dict(variant="ctod"), dict(embedding_channels=0)):
+        with pytest.raises(ValueError, match="variant cod, embedding_channels > 0"):
+            tiny_model(condition="split", **bad)
 
 
 def test_a_split_detector_learns_the_same_task():

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The thesis' generalisation test (Table 3.12) on Pick-Place: the whole system trained without the
 # variations HOLDOUT (default the thesis' 1, 6, 11, 16) and evaluated on them. The detector is
-# trained as checkpoints/cod-pick-place was, the policy (mosaic-cod-p) as checkpoints/occp-pick-place
+# trained as checkpoints/cod-pick-place was (unless COD_OPTIONS, below, say otherwise), the policy (mosaic-cod-p) as checkpoints/occp-pick-place
 # was (checkpoints/README.md), each step with this detector's boxes: 10 epochs from scratch on
 # the clean episodes of COD_DATA_DIR, 10 more at lr 1e-3, then 8 + 8 at lr 1e-3 on the DART
 # episodes POLICY_DATASET..., then its placing module refitted on the frozen backbone (about 2
@@ -17,7 +17,8 @@
 # trainers resume their own runs; the markers are files in OUT_PREFIX-results).
 #   bash benchmarks/skills/unseen_variations.sh OUT_PREFIX COD_DATA_DIR POLICY_DATASET...
 # COD_OPTIONS (default "--video-pool mean", the shipped detector's) are the detector's training
-# options, e.g. COD_OPTIONS="--video-pool max --condition split" for the split-conditioned one.
+# options, split at spaces, e.g. COD_OPTIONS="--video-pool max --condition split" for the
+# split-conditioned one; an OUT_PREFIX keeps the options it was started with.
 # e.g. bash benchmarks/skills/unseen_variations.sh runs/pp-unseen runs/cod-pick-place \
 #        runs/occp-pick-place-data/ur5e-noise-0.hdf5 runs/occp-pick-place-data/ur5e-noise-1.hdf5 \
 #        runs/occp-pick-place-data/panda.hdf5
@@ -50,8 +51,9 @@ if [[ -e "$results/holdout" && "$(cat "$results/holdout")" != "$holdout" ]]; the
     exit 2
 fi
 echo "$holdout" > "$results/holdout"
-if [[ -e "$results/cod-options" && "$(cat "$results/cod-options")" != "${cod_options[*]}" ]]; then
-    echo "error: $prefix's detector was trained with $(cat "$results/cod-options"), not ${cod_options[*]}: use another OUT_PREFIX" >&2
+made_with=$(cat "$results/cod-options" 2>/dev/null || { [[ -e "$results/.done-cod-trained" ]] && echo "--video-pool mean"; } || true)
+if [[ -n "$made_with" && "$made_with" != "${cod_options[*]}" ]]; then  # (a prefix older than COD_OPTIONS: the default)
+    echo "error: $prefix's detector was trained with $made_with, not ${cod_options[*]}: use another OUT_PREFIX" >&2
     exit 2
 fi
 echo "${cod_options[*]}" > "$results/cod-options"

@@ -44,9 +44,10 @@ class CODConfig:
     # place never seen together still condition the detector as the sum of what each did apart
     # (on the held-out pick-place pairs it did not help: benchmarks/cod/README.md, "Why: ...")
     # "split": two demonstration encoders, the pick's on the first `pick_frames` frames only (up to
-    # the grasp: no place in view yet) and the place's on all; the target classes, the backbone's
-    # FiLM and the pick command head read the pick embedding alone, the place classes and head the
-    # place embedding alone (SplitBoxHead), so that a pick is never read from where it goes
+    # the grasp: no place in view yet) and the place's on all; the target classes' logits, the
+    # backbone's FiLM and the pick command head read the pick embedding alone, the place classes'
+    # logits the place embedding (and the pick-modulated backbone), so that a pick is never read
+    # from where it goes (model.SplitBoxHead)
     condition: str = "embedding"
     pick_frames: int = 2
 
@@ -57,8 +58,10 @@ class CODConfig:
             raise ValueError(f"unknown video_pool {self.video_pool!r}; choose from {', '.join(VIDEO_POOLS)}")
         if self.condition not in CONDITIONS:
             raise ValueError(f"unknown condition {self.condition!r}; choose from {', '.join(CONDITIONS)}")
-        if self.condition == "split" and (self.variant != "cod" or not 1 <= self.pick_frames <= self.demo_frames):
-            raise ValueError(f"condition 'split' needs variant cod and 1 <= pick_frames <= demo_frames ({self.demo_frames})")
+        if self.condition == "split" and (self.variant != "cod" or not self.embedding_channels
+                                          or not 1 <= self.pick_frames <= self.demo_frames):
+            raise ValueError(f"condition 'split' needs variant cod, embedding_channels > 0 and "
+                             f"1 <= pick_frames <= demo_frames ({self.demo_frames})")
         self.anchor_sizes, self.aspect_ratios = tuple(self.anchor_sizes), tuple(self.aspect_ratios)
         self.rpn_train, self.rpn_test = tuple(self.rpn_train), tuple(self.rpn_test)
         self.picks, self.places = tuple(self.picks), tuple(self.places)

@@ -1,7 +1,7 @@
 """The Conditioned Object Detector (thesis ch. 2): which box is the commanded object, which the place.
 
     agent image (B, 3, H, W) --ResNet stages, FiLM after each--> feature map (B, 4w, H/8, W/8)
-    demo frames (D, T, 3, h, w) --(2+1)-D conv encoder--> task embedding (D, E)
+    demo frames (D, T, 3, h, w) --(2+1)-D conv encoder--> task embedding (D, E) (split: (D, 2E))
     [feature map, tiled embedding] --torchvision Faster R-CNN (RPN + RoI heads)--> boxes, class, score
 
 FiLM: each stage's output x becomes x * (1 + gamma) + beta, with (gamma, beta) a linear map of
@@ -14,12 +14,14 @@ that only the conditioning itself rewards). With `condition` "command" FiLM and 
 channels read the command heads' pick and place distributions instead of the embedding
 (`condition`): a bottleneck of what the demonstration picks and where it places. With
 `condition` "split" the embedding is two side by side: the pick's, of the clip's first
-`pick_frames` frames (the grasp, before the place comes into view), and the place's, of all; the
-backbone's FiLM and the target classes read the first alone, the place classes the second alone
-(`SplitBoxHead`), so that a pick and a place never seen together in training are each read as
-they were apart (a whole-clip embedding learns that a place seen argues against the picks it
-never followed: benchmarks/cod/README.md). The embedding is computed once per demonstration (`embed_demo`) and reused for every agent frame
-conditioned on it (`detect(images, embedding)`), as an episode does. Images are float in [0, 1].
+`pick_frames` frames (the grasp, before the place comes into view), and the place's, of all. The
+backbone's FiLM and the target classes' logits read the first alone; the place classes read the
+second and the pick-modulated backbone (`SplitBoxHead`), so that a pick never seen with a place
+in training is read as it was apart (a whole-clip embedding learns that a place seen argues
+against the picks it never followed: benchmarks/cod/README.md). The proposals (the RPN reads
+every tiled channel) and the softmax over all classes still mix the two. The embedding is
+computed once per demonstration (`embed_demo`) and reused for every agent frame conditioned on
+it (`detect(images, embedding)`), as an episode does. Images are float in [0, 1].
 """
 from __future__ import annotations
 
@@ -35,7 +37,8 @@ from perception.cod.config import CODConfig
 IMAGE_MEAN, IMAGE_STD = (0.5, 0.5, 0.5), (0.25, 0.25, 0.25)
 # FiLM's initial weights: a read command is a few entries in [0, 1], not a wide embedding. The tiny
 # test's command-conditioned detector (tests/test_cod.py) still ignored it after 200 steps at 0.01
-# and after 100 at 0.1 (2 seeds); at 0.3 it followed the demonstration within 100 (2 seeds)
+# and after 100 at 0.1 (2 seeds); at 0.3 it followed the demonstration within 100 (2 seeds).
+# "split" reads an embedding, as "embedding" does
 FILM_INIT_STD = {"embedding": 0.01, "command": 0.3, "split": 0.01}
 
 
@@ -165,7 +168,7 @@ class ConditionedDetector(nn.Module):
 
     def command_loss(self, embedding: torch.Tensor, picks: torch.Tensor, places: torch.Tensor) -> torch.Tensor:
         """Auxiliary loss: cross-entropy of the commanded pick and place (indices into config.picks /
-        config.places) predicted from demonstration embeddings (D, E); 0 without the heads."""
+        config.places) predicted from demonstration embeddings (`embed_demo`'s); 0 without the heads."""
         if self.aux_pick is None:
             return embedding.new_zeros(())
         pick, place = self.pick_and_place(embedding)
@@ -174,14 +177,14 @@ class ConditionedDetector(nn.Module):
 
     def read_command(self, embedding: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """The (pick, place) indices into config.picks / config.places that the command heads name
-        for demonstration embeddings (D, E)."""
+        for demonstration embeddings (`embed_demo`'s)."""
         pick, place = self.pick_and_place(embedding)
         return self.aux_pick(pick).argmax(1), self.aux_place(place).argmax(1)
 
     def condition(self, embedding: torch.Tensor) -> torch.Tensor:
-        """What FiLM and the tiled channels read (B, inputs): the task embeddings (B, E) themselves,
-        (`condition` "command") the command heads' pick and place distributions, concatenated, or
-        ("split") the pick's embedding."""
+        """What FiLM and the (first) tiled channels read (B, inputs): the task embeddings (B, E)
+        themselves, (`condition` "command") the command heads' pick and place distributions,
+        concatenated, or ("split") the pick's embedding (the place's tiles read the place's)."""
         if self.config.condition == "command":
             return torch.cat([self.aux_pick(embedding).softmax(1), self.aux_place(embedding).softmax(1)], dim=1)
         return self.pick_and_place(embedding)[0]
@@ -215,7 +218,7 @@ class ConditionedDetector(nn.Module):
 
     @torch.inference_mode()
     def detect(self, images: torch.Tensor, embedding: torch.Tensor) -> list[dict]:
-        """Detections of images (B, 3, H, W) in [0, 1]; `embedding` (E,) or (B, E)."""
+        """Detections of images (B, 3, H, W) in [0, 1]; `embedding` one row of `embed_demo`'s, or one per image."""
         if embedding.dim() == 1:
             embedding = embedding.expand(len(images), -1)
         return self(images, embedding)
@@ -247,10 +250,14 @@ class ConditionedBoxHead(nn.Module):
         self.film = nn.Linear(embedding_channels, 2 * hidden)
 
     def forward(self, x):
-        condition = x[:, self.visual:].mean(dim=(2, 3))
-        gamma, beta = self.film(condition).chunk(2, dim=1)
         h = torch.relu(self.fc6(x[:, :self.visual].flatten(1)))
-        return torch.relu(self.fc7(h * (1 + gamma) + beta))
+        return _modulated(self.fc7, h, self.film, x[:, self.visual:])
+
+
+def _modulated(fc7: nn.Linear, h: torch.Tensor, film: nn.Linear, tiles: torch.Tensor) -> torch.Tensor:
+    """relu(fc7(h * (1 + gamma) + beta)), (gamma, beta) = film(the mean of the RoI's tiled channels)."""
+    gamma, beta = film(tiles.mean(dim=(2, 3))).chunk(2, dim=1)
+    return torch.relu(fc7(h * (1 + gamma) + beta))
 
 
 class SplitBoxHead(nn.Module):
@@ -271,11 +278,8 @@ class SplitBoxHead(nn.Module):
     def forward(self, x):
         v, k = self.visual, self.tiles
         h = torch.relu(self.fc6(x[:, :v].flatten(1)))
-        out = [torch.relu(self.fc7(h))]
-        for film, condition in ((self.film_pick, x[:, v:v + k]), (self.film_place, x[:, v + k:])):
-            gamma, beta = film(condition.mean(dim=(2, 3))).chunk(2, dim=1)
-            out.append(torch.relu(self.fc7(h * (1 + gamma) + beta)))
-        return torch.cat(out, dim=1)
+        return torch.cat([torch.relu(self.fc7(h)), _modulated(self.fc7, h, self.film_pick, x[:, v:v + k]),
+                          _modulated(self.fc7, h, self.film_place, x[:, v + k:])], dim=1)
 
 
 class SplitPredictor(nn.Module):
@@ -299,7 +303,7 @@ def _box_head(c: CODConfig, channels: int, embedding_channels: int) -> tuple[nn.
     """(box head, box predictor): conditioned when the feature map carries tiled channels, split
     by command part with `condition` "split" (then `embedding_channels` counts both parts' tiles)."""
     classes = len(c.classes) + 1  # + background
-    if c.condition == "split" and embedding_channels:
+    if c.condition == "split":  # (CODConfig requires its tiles)
         return SplitBoxHead(channels, embedding_channels // 2, c.roi_size, c.box_head), SplitPredictor(c.box_head, classes)
     head = (ConditionedBoxHead(channels, embedding_channels, c.roi_size, c.box_head) if embedding_channels
             else TwoMLPHead(channels * c.roi_size ** 2, c.box_head))
