@@ -130,7 +130,7 @@ class ConditionedDetector(nn.Module):
         tiles = c.embedding_channels
         if c.condition == "split":  # created after the others: an "embedding" detector's weights stay as they were
             self.video_pick = VideoEncoder(c.width, c.embedding, c.video_pool)
-            self.tile_place = nn.Linear(c.embedding, c.embedding_channels) if c.embedding_channels else None
+            self.tile_place = nn.Linear(c.embedding, c.embedding_channels)  # (CODConfig requires tiles for split)
             tiles *= 2
         self.head = _faster_rcnn(c, self.encoder.widths[-1], tiles)
 
@@ -303,7 +303,7 @@ def _box_head(c: CODConfig, channels: int, embedding_channels: int) -> tuple[nn.
     """(box head, box predictor): conditioned when the feature map carries tiled channels, split
     by command part with `condition` "split" (then `embedding_channels` counts both parts' tiles)."""
     classes = len(c.classes) + 1  # + background
-    if c.condition == "split":  # (CODConfig requires its tiles)
+    if c.condition == "split":
         return SplitBoxHead(channels, embedding_channels // 2, c.roi_size, c.box_head), SplitPredictor(c.box_head, classes)
     head = (ConditionedBoxHead(channels, embedding_channels, c.roi_size, c.box_head) if embedding_channels
             else TwoMLPHead(channels * c.roi_size ** 2, c.box_head))
