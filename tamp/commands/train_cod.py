@@ -86,10 +86,11 @@ def run(args) -> int:
     apply_verbose(args)
     holdout = holdout_variations(args.env, args.holdout_variations)
     episodes = data.check_datasets(args.data, args.env)
-    if args.condition == "split" and args.variant != "cod":
-        raise UsageError(f"--condition split: conditions the place classes apart, which --variant {args.variant} has not")
-    model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size,
-                          **({"condition": args.condition} if args.condition else {}))
+    try:  # the config's own checks (e.g. --condition split is for --variant cod), as one usage line
+        model_cfg = CODConfig(variant=args.variant, width=args.width, image_size=args.image_size,
+                              **({"condition": args.condition} if args.condition else {}))
+    except ValueError as e:
+        raise UsageError(f"--variant {args.variant} --condition {args.condition}: {e}") from None
     start = None
     if args.init_from is not None:  # checked before any rendering
         start, _ = load_detector(args.init_from, args.env)
