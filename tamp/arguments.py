@@ -180,6 +180,14 @@ def epoch_summary(summary: dict, held_out: bool) -> str:
             f"written; lowest {losses[lowest]:.4f} at epoch {summary['history'][lowest]['epoch']})")
 
 
+def add_arm_action(p: argparse.ArgumentParser) -> None:
+    """--arm-action: how a learned policy reads its arm action from its mixture (`plugin_context`
+    passes it on; `skills.policy.mixture.ARM_ACTIONS`)."""
+    p.add_argument("--arm-action", choices=("mode", "mean"), default="mode",
+                   help="(learned policies) the arm's action: the mixture's mode (the most probable component's "
+                        "mean) or its mean (the components' means weighted)")
+
+
 def add_verbose(p: argparse.ArgumentParser) -> None:
     p.add_argument("--verbose", action="store_true", help="show the simulator's start-up warnings")
 
@@ -209,7 +217,7 @@ def plugin_context(args, model: Path | None = None) -> dict:
     """The context every plug-in is made with (see `perception/__init__.py`): the named
     checkpoint, a demonstration maker (the scripted Panda on a fresh random scene at each call),
     seed, camera size and the env the run simulates (`args.env`; None where `args` names none: a
-    learned policy then runs whatever env it was trained on)."""
+    learned policy then runs whatever env it was trained on) and the arm action rule (`add_arm_action`)."""
     seed, camera_size = getattr(args, "seed", 0), getattr(args, "camera_size", 128)
     made: collections.Counter = collections.Counter()
 
@@ -223,4 +231,4 @@ def plugin_context(args, model: Path | None = None) -> dict:
                            frames=frames, size=size, camera_size=camera_size)
 
     return {"model": model, "demonstration": demonstration, "seed": seed, "camera_size": camera_size,
-            "env": getattr(args, "env", None)}
+            "env": getattr(args, "env", None), "arm_action": getattr(args, "arm_action", "mode")}

@@ -199,9 +199,9 @@ def test_skills_results_of_one_policy_with_other_rollouts_or_settings_get_other_
     from benchmarks.skills.run import result_name
     from skills.policy.learned import RELEASE_LIFT
 
-    def name(episodes=10, repeats=1, seed=0, tag="", lift=RELEASE_LIFT, place_box="held"):
+    def name(episodes=10, repeats=1, seed=0, tag="", lift=RELEASE_LIFT, place_box="held", arm_action="mode"):
         args = argparse.Namespace(policy="checkpoints/occp-blocks", env="blocks", episodes=episodes,
-                                  repeats=repeats, seed=seed)
+                                  repeats=repeats, seed=seed, arm_action=arm_action)
         return result_name(args, tag, lift, place_box, trained_rule="held")
 
     assert name() == "occp-blocks-10x1-blocks"
@@ -210,6 +210,7 @@ def test_skills_results_of_one_policy_with_other_rollouts_or_settings_get_other_
     assert name(lift=None) == "occp-blocks-10x1-blocks"  # a policy that draws no release
     assert name(tag="variations-1-6", lift=0.0, place_box="truth") == \
         "occp-blocks-variations-1-6-lift0-truth-place-box-10x1-blocks"
+    assert name(arm_action="mean") == "occp-blocks-mean-arm-10x1-blocks"
 
 
 def test_report_compares_on_the_problems_one_configuration_solved_and_warns_of_unreadable_lines(tmp_path, capsys):

@@ -61,6 +61,16 @@ def test_samples_follow_the_weights_and_the_mode_is_the_heaviest_mean():
     assert draws.min() >= -1 and draws.max() <= 1
 
 
+def test_the_mean_weighs_the_component_means_and_leaves_a_split_state():
+    """Labels split 0.6 / 0.4 between holding (0) and descending (-0.6): the mode holds, the mean
+    moves by the weighted sum; a lone component's mean is its mean; clipped at the edges."""
+    p = params([[math.log(0.6), math.log(0.4)], [0.0, -30.0], [0.0, 0.0]],
+               [[0.0, -0.6], [0.3, 0.9], [1.5, 2.5]], [[-4.0, -4.0]] * 3)
+    assert mixture.mode(p)[0].tolist() == pytest.approx([0.0, 0.3, 1.0])
+    assert mixture.mean(p)[0].tolist() == pytest.approx([-0.24, 0.3, 1.0])
+    assert set(mixture.ARM_ACTIONS) == {"mode", "mean"}
+
+
 def test_the_mass_above_a_threshold_is_the_weighted_logistic_tail():
     """A binary command is decided by P(a > 0): sigma((mu - t) / s) per component, weighted."""
     p = params([[math.log(0.25), math.log(0.75)]], [[-0.5, 0.2]], [[0.0, math.log(0.1)]])
@@ -622,6 +632,9 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
         data["samples"] + data["grasp_samples_for_both_modules"] - data["placing_samples_off_place_left_out"]
     from skills.policy.learned import LearnedPolicy
     assert LearnedPolicy(tmp_path / "h").place_box == "held"
+    assert LearnedPolicy(tmp_path / "h", arm_action="mean").arm_action is mixture.mean
+    with pytest.raises(ValueError, match="unknown arm action 'median'"):
+        LearnedPolicy(tmp_path / "h", arm_action="median")
     common[-1] = str(tmp_path / "h")
     assert main(["train-policy", "--variant", "mosaic-cod", *common, *detector, "--out", str(tmp_path / "h2")]) == 0
     capsys.readouterr()

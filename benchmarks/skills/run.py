@@ -44,7 +44,8 @@ THESIS_TASK = {"pick-place": "Pick-Place", "blocks": "Stack-Block"}
 
 
 def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list[str], episodes: int,
-                  repeats: int, seed: int, release_lift: float | None = None, place_box: str | None = None) -> dict:
+                  repeats: int, seed: int, release_lift: float | None = None, place_box: str | None = None,
+                  arm_action: str = "mode") -> dict:
     """`evaluate_skill` on some of the variations, in this process (one thread)."""
     import torch
 
@@ -57,7 +58,7 @@ def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list
     context = plugin_context(argparse.Namespace(seed=seed, env=env_name), Path(policy))
     if release_lift is not None:
         context["release_lift"] = release_lift
-    context["place_box"] = place_box
+    context["place_box"], context["arm_action"] = place_box, arm_action
     made = make_policy("scripted") if policy == "scripted" else make_policy("occp", context)
     env = make_env(env_name, robot="ur5e", **({"cubes": cubes} if env_name == "blocks" else {}))
     try:
@@ -101,7 +102,8 @@ def run(args) -> Path:
         parts = list(pool.map(evaluate_part, [args.policy] * len(chunks), [args.env] * len(chunks),
                               [list(c) for c in chunks], [cubes] * len(chunks), [args.episodes] * len(chunks),
                               [args.repeats] * len(chunks), [args.seed] * len(chunks),
-                              [args.release_lift] * len(chunks), [args.place_box] * len(chunks)))
+                              [args.release_lift] * len(chunks), [args.place_box] * len(chunks),
+                              [args.arm_action] * len(chunks)))
     result = merge(parts)
     from skills.commands import variations_tag
     from skills.policy.learned import RELEASE_LIFT
@@ -114,7 +116,8 @@ def run(args) -> Path:
     place_box = args.place_box or trained_rule
     name = result_name(args, variations_tag(args.env, variations, cubes), release_lift, place_box, trained_rule)
     sees_place_box = bool(config.get("cod")) and parse_variant(variant)[0] == "mosaic-cod"  # mosaic-ctod has none
-    result.update(release_lift=release_lift, place_box=place_box if sees_place_box else None)
+    result.update(release_lift=release_lift, place_box=place_box if sees_place_box else None,
+                  arm_action=args.arm_action if args.policy != "scripted" else None)
     from planner.checkpoints import weights_sha256
 
     if config.get("cod"):  # which detector fed the boxes, so that a later one is seen in the table
@@ -136,7 +139,7 @@ def result_name(args, variations_tag: str, release_lift: float | None, place_box
     """The results file's stem: the policy folder's name, then what sets this run apart from
     another of the same policy (the variations unless all, a lift hold other than RELEASE_LIFT
     where the policy draws its release (None where it does not), a place-box rule other than the
-    one it was trained with, the rollouts as EPISODESxREPEATS, a seed other than 0), then the env;
+    one it was trained with, an arm action other than the mixture's mode, the rollouts as EPISODESxREPEATS, a seed other than 0), then the env;
     so that runs of one policy with other settings do not overwrite each other."""
     from skills.policy.learned import RELEASE_LIFT
 
@@ -145,6 +148,8 @@ def result_name(args, variations_tag: str, release_lift: float | None, place_box
         parts.append(f"lift{release_lift:g}")
     if place_box != trained_rule:
         parts.append(f"{place_box}-place-box")
+    if args.arm_action != "mode":
+        parts.append(f"{args.arm_action}-arm")
     parts.append(f"{args.episodes}x{args.repeats}")
     if args.seed:
         parts.append(f"seed{args.seed}")
@@ -232,7 +237,8 @@ def table(results_dir: Path) -> list[str]:
              "run records the detector's weights; rows older than that record carry a label written by hand). "
              "\"held place box\": the policy was fed the "
              "detector's most confident place box of the frames before the grasp, kept from the grasp on "
-             "(`--place-box`, by default the rule the checkpoint was trained with).", ""]
+             "(`--place-box`, by default the rule the checkpoint was trained with). \"mean arm action\": the "
+             "arm's action was the mixture's mean, not its mode (`--arm-action`).", ""]
     for env in THESIS:
         mine = [r for r in runs if r["env"] == env]
         if not mine:
@@ -243,6 +249,7 @@ def table(results_dir: Path) -> list[str]:
         for r in mine:
             variant = r["variant"] + gripper_label(r) + boxes_label(r) \
                 + (f", {r['place_box']} place box" if r.get("place_box") in ("held", "truth") else "") \
+                + (f", {r['arm_action']} arm action" if r.get("arm_action") not in (None, "mode") else "") \
                 + variations_label(r)
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "
@@ -262,6 +269,7 @@ def table(results_dir: Path) -> list[str]:
 
 def main() -> None:
     from skills.policy.occp.config import TEST_PLACE_BOX_RULES
+    from tamp.arguments import add_arm_action
 
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--policy", help="checkpoint folder or 'scripted'")
@@ -280,6 +288,7 @@ def main() -> None:
     ap.add_argument("--place-box", choices=TEST_PLACE_BOX_RULES, default=None,
                     help="which place box a detector-fed policy is fed (skills.policy.occp.boxes; default: the rule "
                          "it was trained with; truth: the simulator's, a diagnosis)")
+    add_arm_action(ap)
     args = ap.parse_args()
     if not args.table_only:
         if not (args.policy and args.env):

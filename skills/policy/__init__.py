@@ -32,7 +32,7 @@ def _learned(context):
 
     return LearnedPolicy(context.get("model"), context.get("demonstration"), env=context.get("env"),
                          release_lift=context.get("release_lift", RELEASE_LIFT),
-                         place_box=context.get("place_box"))
+                         place_box=context.get("place_box"), arm_action=context.get("arm_action") or "mode")
 
 
 POLICIES: dict[str, Callable] = {

@@ -65,6 +65,18 @@ def mode(params: torch.Tensor) -> torch.Tensor:
     return means.gather(-1, logits.argmax(-1, keepdim=True)).squeeze(-1).clamp(-1, 1)
 
 
+def mean(params: torch.Tensor) -> torch.Tensor:
+    """Each dimension's component means weighted by the components' probabilities, clipped to
+    [-1, 1] (the mixture's expectation up to the clipping of its tails at the edges). Where the
+    expert's labels split between two actions in one state (holding at a waypoint, or leaving it)
+    the mode keeps the heavier one for good and the mean moves by their weighted sum."""
+    logits, means, _ = split(params)
+    return (F.softmax(logits, dim=-1) * means).sum(-1).clamp(-1, 1)
+
+
+ARM_ACTIONS = {"mode": mode, "mean": mean}  # how a rollout reads its arm action from the mixture
+
+
 def mass_above(params: torch.Tensor, threshold: float = 0.0) -> torch.Tensor:
     """P(action > threshold) per dimension, (..., D): the mixture's mass above it (a binary
     command such as the gripper's is decided by this, not by the mode)."""

@@ -4,7 +4,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, output_folder, plugin_context,
+from tamp.arguments import (UsageError, add_arm_action, add_subcommand, add_verbose, apply_verbose, output_folder, plugin_context,
                             positive, variations_and_cubes)
 from tamp.exitcodes import SUCCESS
 
@@ -29,6 +29,7 @@ def add_parser(sub) -> None:
                    help="(learned policies) one .mp4 per rollout in DIR: the frames the policy saw, with the boxes it "
                         "was fed and the active module drawn")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    add_arm_action(p)
     add_verbose(p)
     p.set_defaults(run=run)
 

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import (UsageError, add_heuristic_arguments, add_plugin_arguments, add_search_arguments, add_subcommand,
+from tamp.arguments import (UsageError, add_arm_action, add_heuristic_arguments, add_plugin_arguments, add_search_arguments, add_subcommand,
                             add_verbose, apply_verbose, heuristic_options, plugin_context, positive, search_weight)
 from tamp.exitcodes import EXECUTION_FAILED, EXIT_OF_STATUS, SUCCESS
 
@@ -27,6 +27,7 @@ def add_parser(sub) -> None:
     p.add_argument("--skills", choices=list(POLICIES), default="scripted", help="the policy that runs each skill")
     p.add_argument("--skills-model", type=Path, default=None, metavar="DIR",
                    help="checkpoint of a learned policy (default: checkpoints/occp-blocks)")
+    add_arm_action(p)
     p.add_argument("--seed", type=int, default=0, help="seed of the simulation")
     p.add_argument("--plan-only", action="store_true", help="print the plan and its skills, do not simulate")
     p.set_defaults(env="blocks")  # the env its plug-ins run in (plugin_context)
