@@ -9,8 +9,9 @@ detector's torch) load only when their perception is made.
 ``context`` is what the run offers every plug-in, a dict: ``model`` (a
 checkpoint folder the user named, or None for the plug-in's default),
 ``demonstration(variation, cubes, frames, size)`` (a fresh demonstration clip,
-(T, size, size, 3) uint8, of a command), ``seed``, ``camera_size`` and ``env``
-(the env the run simulates: ``blocks``, ``pick-place`` or None where the run names none). A
+(T, size, size, 3) uint8, of a command), ``seed``, ``camera_size``, ``env``
+(the env the run simulates: ``blocks``, ``pick-place`` or None where the run names none) and
+``arm_action`` (how a learned skill policy reads its arm action, `skills.policy.ARM_ACTIONS`). A
 plug-in takes what it needs and ignores the rest.
 
 Adding one: a module with a class of that shape, and one line in PERCEPTION.

@@ -182,10 +182,21 @@ def epoch_summary(summary: dict, held_out: bool) -> str:
 
 def add_arm_action(p: argparse.ArgumentParser) -> None:
     """--arm-action: how a learned policy reads its arm action from its mixture (`plugin_context`
-    passes it on; `skills.policy.mixture.ARM_ACTIONS`)."""
-    p.add_argument("--arm-action", choices=("mode", "mean"), default="mode",
+    passes it on; `skills.policy.ARM_ACTIONS`, the first the default)."""
+    from skills.policy import ARM_ACTIONS
+
+    p.add_argument("--arm-action", choices=ARM_ACTIONS, default=ARM_ACTIONS[0],
                    help="(learned policies) the arm's action: the mixture's mode (the most probable component's "
                         "mean) or its mean (the components' means weighted)")
+
+
+def refuse_arm_action(policy: str, args) -> None:
+    """UsageError where --arm-action names a rule other than the default for `policy`, which has
+    no mixture to read it from."""
+    from skills.policy import ARM_ACTIONS
+
+    if getattr(args, "arm_action", None) not in (None, ARM_ACTIONS[0]):
+        raise UsageError(f"--arm-action {args.arm_action}: the {policy} policy has no mixture; give a learned one")
 
 
 def add_verbose(p: argparse.ArgumentParser) -> None:
@@ -231,4 +242,4 @@ def plugin_context(args, model: Path | None = None) -> dict:
                            frames=frames, size=size, camera_size=camera_size)
 
     return {"model": model, "demonstration": demonstration, "seed": seed, "camera_size": camera_size,
-            "env": getattr(args, "env", None), "arm_action": getattr(args, "arm_action", "mode")}
+            "env": getattr(args, "env", None), "arm_action": getattr(args, "arm_action", None)}

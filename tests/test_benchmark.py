@@ -342,6 +342,21 @@ def test_a_skills_row_on_some_variations_says_which_and_whether_they_were_held_o
     assert variations_tag("pick-place", every) == variations_tag("pick-place", None) == ""
 
 
+def test_a_skills_row_says_its_arm_action_where_not_the_mode(tmp_path):
+    import json
+
+    from benchmarks.skills.run import COLUMNS, table
+    from skills.commands import variations
+
+    row = {"env": "pick-place", "variant": "mosaic-cod-p", "variations": variations("pick-place")[:1],
+           "episodes": 10, "repeats": 1, "policy": "p", "command": "c", "seconds": 60, "machine": "m",
+           "release_lift": 0.05, "sim_errors": 0, **{k: 0.5 for k in COLUMNS}, **{k + "_std": 0.0 for k in COLUMNS}}
+    for name, rule in (("a", "mode"), ("b", "mean"), ("c", None)):
+        (tmp_path / f"{name}.json").write_text(json.dumps({**row, "arm_action": rule}))
+    rows = [line for line in table(tmp_path) if line.startswith("| `p` |")]
+    assert [", mean arm action" in line for line in rows] == [False, True, False]
+
+
 @pytest.mark.parametrize("env_name", ["pick-place", "blocks"])
 def test_a_skills_benchmark_worker_makes_the_policy_for_the_env_it_evaluates(tmp_path, monkeypatch, env_name):
     """`evaluate_part` (a worker of benchmarks/skills/run.py) hands its env to the policy plug-in:
@@ -362,8 +377,10 @@ def test_a_skills_benchmark_worker_makes_the_policy_for_the_env_it_evaluates(tmp
             pass
 
     monkeypatch.setattr(skills.sim, "make_env", lambda *a, **k: NoEnv())
-    monkeypatch.setattr(skills.skill_eval, "evaluate_skill", lambda policy, *a: policy.config["env"])
-    assert evaluate_part(str(tmp_path / env_name), env_name, [], [], 1, 1, 0) == env_name
+    monkeypatch.setattr(skills.skill_eval, "evaluate_skill",
+                        lambda policy, *a: (policy.config["env"], policy.arm_action))
+    assert evaluate_part(str(tmp_path / env_name), env_name, [], [], 1, 1, 0) == (env_name, "mode")
+    assert evaluate_part(str(tmp_path / env_name), env_name, [], [], 1, 1, 0, arm_action="mean") == (env_name, "mean")
     other = "blocks" if env_name == "pick-place" else "pick-place"
     with pytest.raises(CheckpointError, match=f"trained on '{other}', not '{env_name}'"):
         evaluate_part(str(tmp_path / other), env_name, [], [], 1, 1, 0)

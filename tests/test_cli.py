@@ -106,6 +106,12 @@ def test_plan_and_execute_plans_the_default_scene(capsys):
     assert "1. pick red, place it on a free slot" in out and "4. pick yellow, place it on cube green" in out
 
 
+def test_an_arm_action_for_the_scripted_skills_is_one_usage_line_before_planning(capsys):
+    code, out, err = run(capsys, "plan-and-execute", "--arm-action", "mean")
+    assert code == exitcodes.USAGE and err.count("\n") == 1 and "the scripted policy has no mixture" in err
+    assert "Plan" not in out
+
+
 def test_unwritable_plan_file_is_one_line(capsys, tmp_path):
     code, _, err = run(capsys, "plan", *bw("bw-03-01"), "--plan-file", tmp_path / "missing" / "plan.txt")
     assert code == exitcodes.BAD_INPUT and "cannot write plan file" in err and err.count("\n") == 1

@@ -68,7 +68,6 @@ def test_the_mean_weighs_the_component_means_and_leaves_a_split_state():
                [[0.0, -0.6], [0.3, 0.9], [1.5, 2.5]], [[-4.0, -4.0]] * 3)
     assert mixture.mode(p)[0].tolist() == pytest.approx([0.0, 0.3, 1.0])
     assert mixture.mean(p)[0].tolist() == pytest.approx([-0.24, 0.3, 1.0])
-    assert set(mixture.ARM_ACTIONS) == {"mode", "mean"}
 
 
 def test_the_mass_above_a_threshold_is_the_weighted_logistic_tail():
@@ -484,10 +483,11 @@ def test_train_policy_bad_input_is_one_line_before_any_rendering(tmp_path, capsy
     (["--policy", "{tmp}/blocks-policy", "--env", "blocks", "--variations", "99"], 2, "unknown variation"),
     (["--policy", "scripted", "--env", "pick-place", "--variations", "17"], 2, "unknown variation"),
     (["--policy", "scripted", "--env", "blocks", "--cubes", "red,pink,blue"], 2, "distinct cubes named by colour"),
+    (["--policy", "scripted", "--env", "blocks", "--arm-action", "mean"], 2, "the scripted policy has no mixture"),
 ])
 def test_eval_skill_bad_input_is_one_line_before_any_simulation(tmp_path, capsys, monkeypatch, argv, code, message):
-    """A missing checkpoint, a policy of the other env, an unknown variation or cube set: one line
-    and the documented exit code, and no simulator is made."""
+    """A missing checkpoint, a policy of the other env, an unknown variation or cube set, an arm
+    action for the scripted policy: one line and the documented exit code, and no simulator is made."""
     import skills.sim
     from skills.policy.occp.checkpoint import save_policy
     from skills.policy.occp.config import PolicyConfig
@@ -632,7 +632,6 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
         data["samples"] + data["grasp_samples_for_both_modules"] - data["placing_samples_off_place_left_out"]
     from skills.policy.learned import LearnedPolicy
     assert LearnedPolicy(tmp_path / "h").place_box == "held"
-    assert LearnedPolicy(tmp_path / "h", arm_action="mean").arm_action is mixture.mean
     with pytest.raises(ValueError, match="unknown arm action 'median'"):
         LearnedPolicy(tmp_path / "h", arm_action="median")
     common[-1] = str(tmp_path / "h")
@@ -918,6 +917,35 @@ def test_the_gripper_events_are_drawn_from_the_mass_and_the_release_latches():
     policy.released, policy.enable = 0, EnableSignal()  # a new skill: a close is drawn again
     draws = [policy._closes(0.2) for _ in range(2000)]
     assert abs(np.mean(draws) - 0.2) < 0.03
+
+
+@pytest.mark.parametrize("rule, arm", [("mode", [0.0, 0.3, 1.0]), ("mean", [-0.24, 0.3, 1.0])])
+def test_a_rollout_reads_its_arm_action_by_its_rule_from_the_run_context(tmp_path, rule, arm):
+    """The policy made from a run's context (`plugin_context` with --arm-action) acts with the
+    mixture's mode or mean on its arm dimensions; the gripper is decided apart."""
+    import argparse
+    from types import SimpleNamespace
+
+    from skills.policy import make_policy
+    from skills.policy.occp.checkpoint import save_policy
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+    from tamp.arguments import plugin_context
+
+    config = PolicyConfig(variant="mosaic-p", **TINY_POLICY)
+    save_policy(PolicyNet(config), tmp_path / "p", {"env": "blocks"})
+    context = plugin_context(argparse.Namespace(seed=0, env="blocks", arm_action=rule), tmp_path / "p")
+    context["demonstration"] = lambda variation, cubes, frames, size: np.zeros((frames, size, size, 3), np.uint8)
+    policy = make_policy("occp", context)
+    policy.reset(SimpleNamespace(flat_state=lambda: np.zeros(3)), SimpleNamespace(variation="v"))
+    split_state = params([[math.log(0.6), math.log(0.4)], [0.0, -30.0], [0.0, 0.0]],
+                         [[0.0, -0.6], [0.3, 0.9], [1.5, 2.5]], [[-4.0, -4.0]] * 3).float()
+    policy.net = lambda *inputs: torch.cat([split_state, split_state[:, :1].expand(1, 4, 6)], 1)  # 7 dims
+    observation = {"front_image": np.zeros((32, 32, 3), np.uint8), "robot0_joint_pos": np.zeros(6),
+                   "robot0_gripper_qpos": np.zeros(6), "robot0_eef_pos": np.zeros(3)}
+    action, _ = policy.act(observation)
+    assert policy.arm_action == rule and action[:3].tolist() == pytest.approx(arm, abs=1e-6)
+    assert action[6] in (-1.0, 1.0)
 
 
 def test_the_held_place_box_is_the_most_confident_before_the_grasp_and_kept_after_and_truth_is_the_sims(monkeypatch):

@@ -6,7 +6,8 @@ for no box), whether that is the commanded one, the outcome, and at the last rea
 object the end effector is nearest to in x, y and its height above that object's centre. With
 --first-frame only the first policy step, no rollout (about 4 s a scene, for the demonstration);
 with --cod DIR another detector than the policy's (one trained for its image and demonstration
-sizes), to score a detector on these frames before training a policy on it.
+sizes), to score a detector on these frames before training a policy on it; with --arm-action
+mean the policy's arm action is its mixture's mean (eval-skill's option).
 
     python benchmarks/skills/reach_probe.py --policy runs/pp-unseen-occp-recipe --variations 1,6,11,16 --episodes 4
     python benchmarks/skills/reach_probe.py --policy checkpoints/occp-pick-place --first-frame --episodes 4
@@ -17,6 +18,8 @@ import argparse
 from pathlib import Path
 
 import numpy as np
+
+from tamp.arguments import add_arm_action
 
 
 def main() -> None:
@@ -29,6 +32,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=2, help="per variation")
     parser.add_argument("--seed", type=int, default=0, help="as eval-skill's --seed")
     parser.add_argument("--first-frame", action="store_true", help="only the first policy step's box, no rollout")
+    add_arm_action(parser)
     args = parser.parse_args()
 
     from gripper_probe import outcome  # the sibling probe's outcome names (this folder is on sys.path)
@@ -40,7 +44,7 @@ def main() -> None:
 
     variations, cubes = variations_and_cubes(args.env, args.variations, args.cubes)
     policy = LearnedPolicy(args.policy, plugin_context(args, args.policy)["demonstration"], detector=args.cod,
-                           env=args.env)  # a policy of the other env fails here
+                           env=args.env, arm_action=args.arm_action)  # a policy of the other env fails here
     env = make_env(args.env, robot="ur5e", **({"cubes": cubes} if args.env == "blocks" else {}))
     probe = Probe(env, policy)
     print("| variation | episode | the first step's target box is on | outcome | nearest object at the last "

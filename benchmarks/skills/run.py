@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from skills.policy import ARM_ACTIONS
+
 RESULTS = Path(__file__).parent / "results"
 COLUMNS = ("reaching", "picking", "success", "reaching_wrong", "picking_wrong", "success_wrong_object",
            "place_wrong_correct_object")
@@ -45,7 +47,7 @@ THESIS_TASK = {"pick-place": "Pick-Place", "blocks": "Stack-Block"}
 
 def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list[str], episodes: int,
                   repeats: int, seed: int, release_lift: float | None = None, place_box: str | None = None,
-                  arm_action: str = "mode") -> dict:
+                  arm_action: str | None = None) -> dict:
     """`evaluate_skill` on some of the variations, in this process (one thread)."""
     import torch
 
@@ -97,6 +99,9 @@ def run(args) -> Path:
         _, config = load_policy(args.policy, args.env)
     if args.place_box and not config.get("cod"):
         raise SystemExit(f"error: --place-box: {args.policy} is fed no detector boxes")
+    if args.policy == "scripted":
+        from tamp.arguments import refuse_arm_action
+        refuse_arm_action("scripted", args)
     chunks = [c for c in np.array_split(np.array(variations, dtype=object), args.workers) if len(c)]
     with ProcessPoolExecutor(len(chunks), mp_context=multiprocessing.get_context("spawn")) as pool:
         parts = list(pool.map(evaluate_part, [args.policy] * len(chunks), [args.env] * len(chunks),
@@ -117,7 +122,7 @@ def run(args) -> Path:
     name = result_name(args, variations_tag(args.env, variations, cubes), release_lift, place_box, trained_rule)
     sees_place_box = bool(config.get("cod")) and parse_variant(variant)[0] == "mosaic-cod"  # mosaic-ctod has none
     result.update(release_lift=release_lift, place_box=place_box if sees_place_box else None,
-                  arm_action=args.arm_action if args.policy != "scripted" else None)
+                  arm_action=None if args.policy == "scripted" else args.arm_action)
     from planner.checkpoints import weights_sha256
 
     if config.get("cod"):  # which detector fed the boxes, so that a later one is seen in the table
@@ -139,8 +144,9 @@ def result_name(args, variations_tag: str, release_lift: float | None, place_box
     """The results file's stem: the policy folder's name, then what sets this run apart from
     another of the same policy (the variations unless all, a lift hold other than RELEASE_LIFT
     where the policy draws its release (None where it does not), a place-box rule other than the
-    one it was trained with, an arm action other than the mixture's mode, the rollouts as EPISODESxREPEATS, a seed other than 0), then the env;
-    so that runs of one policy with other settings do not overwrite each other."""
+    one it was trained with, an arm action other than the mixture's mode, the rollouts as
+    EPISODESxREPEATS, a seed other than 0), then the env; so that runs of one policy with other
+    settings do not overwrite each other."""
     from skills.policy.learned import RELEASE_LIFT
 
     parts = ["scripted" if args.policy == "scripted" else Path(args.policy).name, variations_tag]
@@ -148,7 +154,7 @@ def result_name(args, variations_tag: str, release_lift: float | None, place_box
         parts.append(f"lift{release_lift:g}")
     if place_box != trained_rule:
         parts.append(f"{place_box}-place-box")
-    if args.arm_action != "mode":
+    if args.arm_action != ARM_ACTIONS[0]:
         parts.append(f"{args.arm_action}-arm")
     parts.append(f"{args.episodes}x{args.repeats}")
     if args.seed:
@@ -249,7 +255,7 @@ def table(results_dir: Path) -> list[str]:
         for r in mine:
             variant = r["variant"] + gripper_label(r) + boxes_label(r) \
                 + (f", {r['place_box']} place box" if r.get("place_box") in ("held", "truth") else "") \
-                + (f", {r['arm_action']} arm action" if r.get("arm_action") not in (None, "mode") else "") \
+                + (f", {r['arm_action']} arm action" if r.get("arm_action") not in (None, ARM_ACTIONS[0]) else "") \
                 + variations_label(r)
             shape = f"{len(r['variations'])} x {r['episodes'] // (len(r['variations']) * r['repeats'])} x {r['repeats']}"
             lines.append(f"| `{r['policy']}` | {variant} | {shape} | "

@@ -2,7 +2,7 @@
 
 A policy is made once per run, ``make_policy(name, context)`` (the run's
 context, as for perceptions: ``model``, ``demonstration``, ``seed``,
-``camera_size``, ``env``), and drives one pick-and-place skill at a time:
+``camera_size``, ``env``, ``arm_action``), and drives one pick-and-place skill at a time:
 
 - ``policy.reset(env, command)`` starts a skill (a learned policy renders or
   embeds its demonstration here, once per skill);
@@ -20,6 +20,9 @@ from __future__ import annotations
 
 from typing import Callable
 
+ARM_ACTIONS = ("mode", "mean")  # how a learned policy reads its arm action: skills.policy.mixture's functions
+
+
 
 def _scripted(context):
     from skills.policy.scripted import ScriptedPolicy
@@ -32,7 +35,7 @@ def _learned(context):
 
     return LearnedPolicy(context.get("model"), context.get("demonstration"), env=context.get("env"),
                          release_lift=context.get("release_lift", RELEASE_LIFT),
-                         place_box=context.get("place_box"), arm_action=context.get("arm_action") or "mode")
+                         place_box=context.get("place_box"), arm_action=context.get("arm_action") or ARM_ACTIONS[0])
 
 
 POLICIES: dict[str, Callable] = {

@@ -6,8 +6,8 @@ maker (the scripted Panda on a fresh scene) and embedded once, for the policy an
 detector. Per policy step (every `action_repeat` control steps, the camera is rendered only
 then): the front image, proprioception and the boxes the variant sees (the detector's top
 target and place boxes, or the ground truth for -gt-bb) give the mixture; the arm's action is
-the mixture's mode, or its mean with `arm_action` "mean" (`mixture.ARM_ACTIONS`), the gripper's is close (+1) or open (-1) by `_gripper` (for every variant
-two one-time events, the grasp and the release, drawn from the mixture's mass above 0, the
+the mixture's mode, or with `arm_action` "mean" its mean (`skills.policy.ARM_ACTIONS`); the
+gripper's is close (+1) or open (-1) by `_gripper` (for every variant two one-time events, the grasp and the release, drawn from the mixture's mass above 0, the
 release only once the end effector has risen `release_lift` above the grasp, and then latched),
 repeated until the next policy step; the enable signal picks the module (mosaic-cod). The skill
 is done once the gripper has been held open after the grasp for `RELEASE_STEPS` policy steps.
@@ -28,7 +28,7 @@ import numpy as np
 import torch
 
 from perception.pixels import channels_first
-from skills.policy import mixture
+from skills.policy import ARM_ACTIONS, mixture
 from skills.policy.occp.boxes import HeldPlaceBox, scored_boxes
 from skills.policy.occp.config import TEST_PLACE_BOX_RULES
 from skills.policy.occp.data import PROPRIO_KEYS
@@ -46,7 +46,7 @@ class LearnedPolicy:
 
     def __init__(self, model: str | Path | None = None, demonstration=None, detector: str | Path | None = None,
                  release_lift: float = RELEASE_LIFT, place_box: str | None = None, env: str | None = None,
-                 arm_action: str = "mode"):
+                 arm_action: str = ARM_ACTIONS[0]):
         """`env`: CheckpointError unless the checkpoint was trained on it (None: any). ValueError for
         an unknown place box rule or arm action."""
         from skills.policy.occp.checkpoint import load_policy
@@ -63,9 +63,10 @@ class LearnedPolicy:
         if self.place_box not in TEST_PLACE_BOX_RULES:
             raise ValueError(f"unknown place box rule {self.place_box!r} "
                              f"(choose from {', '.join(TEST_PLACE_BOX_RULES)})")
-        if arm_action not in mixture.ARM_ACTIONS:
-            raise ValueError(f"unknown arm action {arm_action!r} (choose from {', '.join(mixture.ARM_ACTIONS)})")
-        self.arm_action = mixture.ARM_ACTIONS[arm_action]
+        if arm_action not in ARM_ACTIONS:
+            raise ValueError(f"unknown arm action {arm_action!r} (choose from {', '.join(ARM_ACTIONS)})")
+        self.arm_action = arm_action
+        self._read_arm = getattr(mixture, arm_action)  # mixture.mode or mixture.mean
         self.compute_seconds, self.compute_steps = 0.0, 0  # detector + policy time per policy step
         self.frames: list | None = None
 
@@ -109,7 +110,7 @@ class LearnedPolicy:
         boxes = torch.from_numpy(np.nan_to_num(self.last_boxes, nan=0.0))[None]
         with torch.inference_mode():
             params = self.net(tensor, self.tokens, boxes, proprio, torch.tensor([self.enable.placing]))
-        action = self.arm_action(params)[0].numpy().astype(np.float64)
+        action = self._read_arm(params)[0].numpy().astype(np.float64)
         was_placing = self.enable.placing
         action[-1] = self._gripper(float(mixture.mass_above(params)[0, -1]), float(observation["robot0_eef_pos"][2]))
         self.compute_seconds += time.perf_counter() - start

@@ -59,8 +59,8 @@ def sample(params: torch.Tensor, generator: torch.Generator | None = None) -> to
 
 
 def mode(params: torch.Tensor) -> torch.Tensor:
-    """The mean of each dimension's most probable component, clipped to [-1, 1] (a deterministic
-    rollout's arm action; its gripper command comes from `mass_above`)."""
+    """The mean of each dimension's most probable component, clipped to [-1, 1] (a rollout's arm
+    action by default, `mean` the other rule; its gripper command comes from `mass_above`)."""
     logits, means, _ = split(params)
     return means.gather(-1, logits.argmax(-1, keepdim=True)).squeeze(-1).clamp(-1, 1)
 
@@ -72,9 +72,6 @@ def mean(params: torch.Tensor) -> torch.Tensor:
     the mode keeps the heavier one for good and the mean moves by their weighted sum."""
     logits, means, _ = split(params)
     return (F.softmax(logits, dim=-1) * means).sum(-1).clamp(-1, 1)
-
-
-ARM_ACTIONS = {"mode": mode, "mean": mean}  # how a rollout reads its arm action from the mixture
 
 
 def mass_above(params: torch.Tensor, threshold: float = 0.0) -> torch.Tensor:

@@ -4,8 +4,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from tamp.arguments import (UsageError, add_arm_action, add_subcommand, add_verbose, apply_verbose, output_folder, plugin_context,
-                            positive, variations_and_cubes)
+from tamp.arguments import (UsageError, add_arm_action, add_subcommand, add_verbose, apply_verbose, output_folder,
+                            plugin_context, positive, refuse_arm_action, variations_and_cubes)
 from tamp.exitcodes import SUCCESS
 
 
@@ -45,6 +45,7 @@ def run(args) -> int:
     if args.policy == "scripted":
         if args.video:
             raise UsageError("--video: the scripted policy renders no frames; give a learned --policy")
+        refuse_arm_action("scripted", args)
         policy = make_policy("scripted")
     else:  # a missing checkpoint or one of the other env fails here, before any simulation
         policy = make_policy("occp", plugin_context(args, Path(args.policy)))

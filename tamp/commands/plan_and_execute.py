@@ -3,8 +3,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from tamp.arguments import (UsageError, add_arm_action, add_heuristic_arguments, add_plugin_arguments, add_search_arguments, add_subcommand,
-                            add_verbose, apply_verbose, heuristic_options, plugin_context, positive, search_weight)
+from tamp.arguments import (UsageError, add_arm_action, add_heuristic_arguments, add_plugin_arguments,
+                            add_search_arguments, add_subcommand, add_verbose, apply_verbose, heuristic_options,
+                            plugin_context, positive, refuse_arm_action, search_weight)
 from tamp.exitcodes import EXECUTION_FAILED, EXIT_OF_STATUS, SUCCESS
 
 
@@ -43,6 +44,8 @@ def run(args) -> int:
     from planner import load_task
     from tamp.pipeline import describe_plan, scene_from_task
 
+    if args.skills == "scripted":
+        refuse_arm_action("scripted", args)
     planner = _planner(args)  # usage errors before any work
     task = load_task(BLOCKSWORLD_DOMAIN, args.problem)
     scene_from_task(task, str(args.problem))  # a problem that is no tabletop scene fails here, before any simulation
