@@ -23,7 +23,6 @@ from typing import Callable
 ARM_ACTIONS = ("mode", "mean")  # how a learned policy reads its arm action: skills.policy.mixture's functions
 
 
-
 def _scripted(context):
     from skills.policy.scripted import ScriptedPolicy
 

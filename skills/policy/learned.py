@@ -7,8 +7,9 @@ detector. Per policy step (every `action_repeat` control steps, the camera is re
 then): the front image, proprioception and the boxes the variant sees (the detector's top
 target and place boxes, or the ground truth for -gt-bb) give the mixture; the arm's action is
 the mixture's mode, or with `arm_action` "mean" its mean (`skills.policy.ARM_ACTIONS`); the
-gripper's is close (+1) or open (-1) by `_gripper` (for every variant two one-time events, the grasp and the release, drawn from the mixture's mass above 0, the
-release only once the end effector has risen `release_lift` above the grasp, and then latched),
+gripper's is close (+1) or open (-1) by `_gripper` (for every variant two one-time events, the
+grasp and the release, drawn from the mixture's mass above 0, the release only once the end
+effector has risen `release_lift` above the grasp, and then latched),
 repeated until the next policy step; the enable signal picks the module (mosaic-cod). The skill
 is done once the gripper has been held open after the grasp for `RELEASE_STEPS` policy steps.
 The detector is the one the checkpoint was trained with (its `cod` entry, a path relative to
