@@ -57,10 +57,10 @@ def evaluate_part(policy: str, env_name: str, variations: list[str], cubes: list
     from tamp.arguments import plugin_context
 
     torch.set_num_threads(1)
-    context = plugin_context(argparse.Namespace(seed=seed, env=env_name), Path(policy))
+    context = plugin_context(argparse.Namespace(seed=seed, env=env_name, arm_action=arm_action), Path(policy))
     if release_lift is not None:
         context["release_lift"] = release_lift
-    context["place_box"], context["arm_action"] = place_box, arm_action
+    context["place_box"] = place_box
     made = make_policy("scripted") if policy == "scripted" else make_policy("occp", context)
     env = make_env(env_name, robot="ur5e", **({"cubes": cubes} if env_name == "blocks" else {}))
     try:
