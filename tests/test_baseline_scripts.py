@@ -68,6 +68,18 @@ def test_the_recipes_network_options_go_to_its_first_step_alone(tmp_path):
     assert len(lines) == 7 and not any("--demo-in-control" in line for line in lines[1:])
 
 
+def test_a_rule_other_than_the_mode_goes_to_the_rollouts_with_a_marker_of_its_own(tmp_path):
+    args = ("occp_recipe_baselines.sh", "pick-place", "CTOD", "runs/r", "C", "D")
+    mode_lines = run_script(tmp_path, *args, variants="mosaic-p")
+    p = "runs/r-mosaic-p"
+    mean_lines = run_script(tmp_path, *args, variants="mosaic-p", ARM_ACTION="mean")
+    assert mean_lines == [EVAL.format(p, "pick-place") + " --arm-action mean",
+                          EVAL.format(f"{p}-refit", "pick-place") + " --arm-action mean"]
+    assert EVAL.format(p, "pick-place") in mode_lines
+    assert (tmp_path / p / ".baseline-evaluated-mean-arm").exists()
+    assert run_script(tmp_path, *args, variants="mosaic-p", ARM_ACTION="mean") == []
+
+
 def test_the_blocks_recipe_starts_from_the_variants_pick_place_policy_and_holds_only_the_detectors_place_box(
         tmp_path):
     (tmp_path / "B").mkdir()

@@ -22,9 +22,14 @@ train_once() {
 }
 
 # evaluate_once POLICY ENV: the 16 x 10 x 1 rollouts of benchmarks/skills/run.py (its results/ and
-# table.md), then touches POLICY/.baseline-evaluated; skipped where that marker exists.
+# table.md), then touches POLICY/.baseline-evaluated; skipped where that marker exists. ARM_ACTION
+# (run.py's --arm-action; the mode when unset) other than the mode is passed on, and its rollouts
+# get a marker of their own, .baseline-evaluated-RULE-arm, so both rules can be run on one policy.
 evaluate_once() {
-    [[ -e "$1/.baseline-evaluated" ]] && return
-    python benchmarks/skills/run.py --policy "$1" --env "$2" --episodes 10 --repeats 1 --workers 2
-    touch "$1/.baseline-evaluated"
+    local rule=${ARM_ACTION:-mode} marker=.baseline-evaluated rule_option=()
+    [[ $rule == mode ]] || { marker+="-$rule-arm"; rule_option=(--arm-action "$rule"); }
+    [[ -e "$1/$marker" ]] && return
+    python benchmarks/skills/run.py --policy "$1" --env "$2" --episodes 10 --repeats 1 --workers 2 \
+        ${rule_option[@]+"${rule_option[@]}"}
+    touch "$1/$marker"
 }
