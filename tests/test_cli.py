@@ -177,6 +177,14 @@ def test_time_limit_and_weight_must_be_finite(capsys):
     assert "finite number > 0" in capsys.readouterr().err
 
 
+def test_a_demonstration_size_off_the_encoders_stride_is_a_usage_error(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["train-policy", "--env", "blocks", "--data", "d.hdf5", "--out", "p", "--demo-size", "40"])
+    assert e.value.code == exitcodes.USAGE
+    err = capsys.readouterr().err
+    assert "--demo-size: 40 is not a multiple of 16" in err
+
+
 def test_benchmark_report_is_a_nested_subcommand(capsys, tmp_path):
     code, _, err = run(capsys, "benchmark", "report", tmp_path)
     assert code == exitcodes.BAD_INPUT and "no runs.jsonl" in err and err.count("\n") == 1

@@ -117,6 +117,23 @@ def test_every_variant_builds_and_a_few_steps_lower_its_loss(variant):
     assert params.shape == (1, 7, 3 * 3)
 
 
+def test_demonstration_frames_larger_than_the_default_give_more_tokens_and_still_train():
+    """demo_size 32 (twice TINY_POLICY's 16): (32 / 16)^2 = 4 tokens a frame; a side that is no
+    multiple of the stride is refused by the configuration."""
+    from skills.policy.occp.config import PolicyConfig
+    from skills.policy.occp.model import PolicyNet
+
+    torch.manual_seed(0)
+    net = PolicyNet(PolicyConfig(variant="mosaic", **{**TINY_POLICY, "demo_size": 32}))
+    batch = tiny_batch()
+    batch["demos"] = torch.rand(2, 2, 3, 32, 32, generator=torch.Generator().manual_seed(1))
+    assert net.backbone.demo_tokens(batch["demos"][:1]).shape == (1, 2 * 4, 16)
+    losses = fitted_losses(net, batch)
+    assert losses[-1] < 0.9 * losses[0]
+    with pytest.raises(ValueError, match="multiples of 16"):
+        PolicyConfig(demo_size=40)
+
+
 def test_only_mosaic_defaults_to_a_batch_norm_and_a_checkpoint_saved_before_the_option_loads_a_layer_norm(tmp_path):
     import json
 
@@ -524,7 +541,8 @@ def test_resuming_into_a_folder_of_another_network_is_refused_before_any_renderi
 
 @pytest.mark.parametrize("option, message", [
     (["--demo-in-control"], "is a network without the demonstration's embedding"),
-    (["--embedding-norm", "batch"], "has a layer norm")])
+    (["--embedding-norm", "batch"], "has a layer norm"),
+    (["--demo-size", "32"], "takes demonstration frames of 16")])
 def test_a_network_option_the_start_policy_lacks_is_refused_before_any_rendering(tmp_path, capsys, option, message):
     from skills.policy.occp.checkpoint import save_policy
     from skills.policy.occp.config import PolicyConfig

@@ -1,6 +1,7 @@
 """`tamp train-policy`: behaviour-clone a MOSAIC / OCCP policy from episode datasets."""
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from tamp.arguments import (UsageError, add_subcommand, add_verbose, apply_verbose, epoch_summary,
@@ -9,7 +10,8 @@ from tamp.exitcodes import SUCCESS
 
 
 def add_parser(sub) -> None:
-    from skills.policy.occp.config import EMBEDDING_NORMS, PLACE_BOX_RULES, VARIANTS, PolicyConfig, PolicyTrainConfig
+    from skills.policy.occp.config import (EMBEDDING_NORMS, PLACE_BOX_RULES, STRIDE, VARIANTS, PolicyConfig,
+                                           PolicyTrainConfig)
     from skills.sim import ENVS
 
     d, t = PolicyConfig(), PolicyTrainConfig()
@@ -40,6 +42,10 @@ def add_parser(sub) -> None:
                         "out after the attention layers; MOSAIC's concat_demo_act, set in the thesis author's run "
                         "scripts), not only what the attention carries into the agent's (a new network: not with "
                         "an --init-from or --backbone-from policy without it)")
+    p.add_argument("--demo-size", type=stride_multiple, default=None, metavar="PIXELS",
+                   help=f"side of the square demonstration frames, a multiple of {STRIDE}, for a new network "
+                        f"(default: {d.demo_size}, the detectors'; a variant fed the detector's boxes must take its "
+                        "detector's size; MOSAIC encodes its demonstration frames at the agent frames' size)")
     p.add_argument("--embedding-norm", choices=EMBEDDING_NORMS,
                    help="normalise the control embedding per sample (layer) or per feature over the batch "
                         "(batch; running statistics at test) (default: batch for mosaic, whose embedding is its "
@@ -84,6 +90,16 @@ def add_parser(sub) -> None:
     p.set_defaults(run=run)
 
 
+def stride_multiple(text: str) -> int:
+    """An argparse type: a positive multiple of the frame encoder's stride."""
+    from skills.policy.occp.config import STRIDE
+
+    value = positive(int)(text)
+    if value % STRIDE:
+        raise argparse.ArgumentTypeError(f"{value} is not a multiple of {STRIDE}")
+    return value
+
+
 def run(args) -> int:
     import numpy as np
     from tqdm import tqdm
@@ -97,7 +113,8 @@ def run(args) -> int:
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat,
                              demo_in_control=args.demo_in_control,
-                             embedding_norm=args.embedding_norm)
+                             embedding_norm=args.embedding_norm,
+                             **({"demo_size": args.demo_size} if args.demo_size is not None else {}))
     holdout = holdout_variations(args.env, args.holdout_variations)
     if args.modules and (args.inverse_weight or args.contrastive_weight):
         raise UsageError("--inverse-weight / --contrastive-weight train the backbone: not with --modules")
@@ -125,6 +142,8 @@ def run(args) -> int:
         raise UsageError(f"--demo-in-control: {source} is a network without the demonstration's embedding")
     if args.embedding_norm not in (None, model_cfg.embedding_norm):
         raise UsageError(f"--embedding-norm {args.embedding_norm}: {source} has a {model_cfg.embedding_norm} norm")
+    if args.demo_size not in (None, model_cfg.demo_size):
+        raise UsageError(f"--demo-size {args.demo_size}: {source} takes demonstration frames of {model_cfg.demo_size}")
     modules = list(dict.fromkeys(m for m in args.modules.split(",") if m))
     if modules and start is None and backbone is None:
         raise UsageError("--modules trains some modules on a trained backbone: give --init-from or --backbone-from DIR")

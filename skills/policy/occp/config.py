@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass, field
 BASES = ("mosaic", "mosaic-ctod", "mosaic-cod")
 ACTION_DIM = 7  # OSC_POSE deltas (3 position, 3 rotation), normalised to [-1, 1], and the gripper
 PROPRIO_DIM = 15  # joint positions (6), gripper joint positions (6), end-effector position (3)
+STRIDE = 16  # the frame encoder's downsampling: a frame of side S gives (S / STRIDE)^2 tokens
 
 
 def parse_variant(name: str) -> tuple[str, bool, bool]:
@@ -88,6 +89,8 @@ class PolicyConfig:
             self.embedding_norm = default_embedding_norm(self.variant)
         if self.embedding_norm not in EMBEDDING_NORMS:
             raise ValueError(f"unknown embedding norm {self.embedding_norm!r}: one of {', '.join(EMBEDDING_NORMS)}")
+        if self.image_size % STRIDE or self.demo_size % STRIDE:
+            raise ValueError(f"frame sides {self.image_size} and {self.demo_size} must be multiples of {STRIDE}")
 
     @property
     def base(self) -> str:

@@ -18,9 +18,8 @@ from torch import nn
 
 from perception.cod.model import IMAGE_MEAN, IMAGE_STD, ResidualBlock, norm
 from skills.policy import mixture
-from skills.policy.occp.config import ACTION_DIM, PROPRIO_DIM, PolicyConfig
+from skills.policy.occp.config import ACTION_DIM, PROPRIO_DIM, STRIDE, PolicyConfig
 
-STRIDE = 16
 SPATIAL_DIM = 8  # channels per agent token in the flattened read-out
 MIN_STD = 1e-2  # the smallest input spread standardisation divides by (boxes and joints vary by more)
 
