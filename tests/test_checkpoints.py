@@ -14,7 +14,8 @@ ENVS = ("pick-place", "blocks")  # folder names end in the env they were trained
 def test_the_shipped_folders_are_there():
     assert {p.name for p in SHIPPED} >= {"hgn-blocksworld-opt", "hgn-blocksworld-noopt", "cod-blocks",
                                          "cod-pick-place", "ctod-blocks", "ctod-pick-place", "occp-pick-place", "occp-blocks",
-                                         "cod-unseen-pick-place", "occp-unseen-pick-place"}
+                                         "cod-unseen-pick-place", "occp-unseen-pick-place",
+                                         "mosaic-recipe-pick-place"}
 
 
 def _load(folder: Path):
