@@ -14,14 +14,16 @@ EVAL = "python benchmarks/skills/run.py --policy {} --env {} --episodes 10 --rep
 
 
 def run_script(tmp_path, script, *args, variants=None, **settings):
-    """Runs SCRIPT with ARGS in tmp_path, VARIANTS and `settings` in its environment; returns its
-    printed commands."""
+    """Runs SCRIPT with ARGS in tmp_path, VARIANTS and `settings` in its environment (none of the
+    scripts' settings inherited from the caller's); returns its printed commands."""
     bin_dir = tmp_path / "bin"
     bin_dir.mkdir(exist_ok=True)
     for name in ("tamp", "python"):
         (bin_dir / name).write_text(STAND_IN.format(name=name))
         (bin_dir / name).chmod(0o755)
-    env = dict(os.environ, PATH=f"{bin_dir}:{os.environ['PATH']}")
+    settings_read = ("VARIANTS", "NETWORK_OPTS", "ARM_ACTION", "AUX", "EPOCHS")
+    env = {k: v for k, v in os.environ.items() if k not in settings_read}
+    env["PATH"] = f"{bin_dir}:{os.environ['PATH']}"
     if variants is not None:
         env["VARIANTS"] = variants
     env.update(settings)

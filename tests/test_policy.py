@@ -127,6 +127,7 @@ def test_demonstration_frames_larger_than_the_default_give_more_tokens_and_still
     net = PolicyNet(PolicyConfig(variant="mosaic", **{**TINY_POLICY, "demo_size": 32}))
     batch = tiny_batch()
     batch["demos"] = torch.rand(2, 2, 3, 32, 32, generator=torch.Generator().manual_seed(1))
+    assert net.backbone.demo_pos.shape == (2, 4, 16)  # a position per token, not one broadcast over them
     assert net.backbone.demo_tokens(batch["demos"][:1]).shape == (1, 2 * 4, 16)
     losses = fitted_losses(net, batch)
     assert losses[-1] < 0.9 * losses[0]
