@@ -24,7 +24,8 @@
 # arguments: give other data a new OUT_PREFIX. DETECTOR feeds the variants that take the detector's
 # boxes (mosaic-ctod-p: the CTOD of ENV). NETWORK_OPTS: train-policy options of the new network of
 # the pick-place recipe's first step (e.g. --demo-in-control); every later step, blocks' too, starts
-# from its weights and keeps its architecture.
+# from its weights and keeps its architecture. ARM_ACTION: run.py's --arm-action for the rollouts
+# (the mode when unset; baseline_steps.sh's evaluate_once).
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh pick-place DETECTOR OUT_PREFIX CLEAN DART
 #   VARIANTS="mosaic-ctod-p" bash benchmarks/skills/occp_recipe_baselines.sh blocks DETECTOR OUT_PREFIX PICK_PLACE_PREFIX DATA
 set -euo pipefail
