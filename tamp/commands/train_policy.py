@@ -113,8 +113,7 @@ def run(args) -> int:
 
     model_cfg = PolicyConfig(variant=args.variant, action_repeat=args.action_repeat,
                              demo_in_control=args.demo_in_control,
-                             embedding_norm=args.embedding_norm,
-                             **({"demo_size": args.demo_size} if args.demo_size is not None else {}))
+                             embedding_norm=args.embedding_norm, demo_size=args.demo_size or PolicyConfig.demo_size)
     holdout = holdout_variations(args.env, args.holdout_variations)
     if args.modules and (args.inverse_weight or args.contrastive_weight):
         raise UsageError("--inverse-weight / --contrastive-weight train the backbone: not with --modules")
