@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 import torch
 
-from conftest import TINY_POLICY
+from conftest import REPO, TINY_POLICY
 from skills.policy import mixture
 from skills.policy.occp.config import VARIANTS
 from skills.policy.occp.feeds import batch_of
@@ -472,6 +472,8 @@ def test_the_embedding_feed_scores_what_the_frame_feed_scores_and_refits_a_one_m
 @pytest.mark.parametrize("argv, code, message", [
     (["--variant", "mosaic-cod"], 2, "is fed the detector's boxes: give --cod DIR"),
     (["--variant", "mosaic-cod", "--cod", "{tmp}/none"], 35, "checkpoint folder not found"),
+    (["--variant", "mosaic-cod", "--cod", "{repo}/checkpoints/cod-blocks", "--demo-size", "32"], 2,
+     "--demo-size 32: the detector {repo}/checkpoints/cod-blocks takes demonstration frames of 64"),
     (["--variant", "mosaic-cod-gt-bb", "--env", "pick-place"], 36, "a blocks dataset, not pick-place"),
     (["--variant", "mosaic-cod-gt-bb", "--cod", "{tmp}/none"], 2, "sees no detector boxes: --cod is for the others"),
     (["--variant", "mosaic-cod-gt-bb", "--modules", "place"], 2, "--modules trains some modules on a trained backbone"),
@@ -486,7 +488,8 @@ def test_train_policy_bad_input_is_one_line_before_any_rendering(tmp_path, capsy
     data = tmp_path / "d.hdf5"
     assert main(["collect", "--episodes", "1", "--no-render", "--out", str(data)]) == 0
     capsys.readouterr()
-    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    argv = [a.replace("{tmp}", str(tmp_path)).replace("{repo}", str(REPO)) for a in argv]
+    message = message.replace("{repo}", str(REPO))
     env = [] if "--env" in argv else ["--env", "blocks"]
     assert main(["train-policy", *env, *argv, "--data", str(data), "--out", str(tmp_path / "p"),
                  "--cache", str(tmp_path / "cache")]) == code
@@ -721,6 +724,12 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     assert len(list((tmp_path / "cache2").iterdir())) == 2
     for key in ("images", "boxes", "actions", "proprio", "demos"):
         np.testing.assert_array_equal(getattr(one, key), getattr(two, key))
+    # another demonstration size renders the demonstrator's clips again, not the agent's samples
+    before = set((tmp_path / "cache2").iterdir())
+    small = data.load(paths, "blocks", tmp_path / "cache2", c.image_size, c.action_repeat, c.demo_frames, 32)
+    assert [f.name.split("-")[0] for f in set((tmp_path / "cache2").iterdir()) - before] == ["panda"]
+    assert small.demos.shape[2:4] == (32, 32)
+    np.testing.assert_array_equal(small.images, one.images)
 
 
 class _Swapped:

@@ -29,13 +29,13 @@ import numpy as np
 def load_clips(paths: list[Path], cache: Path, workers: int) -> tuple[np.ndarray, np.ndarray]:
     """(clips, variation keys) of the successful demonstrations of demonstrator datasets."""
     from perception.cod.config import CODConfig
-    from perception.cod.data import LABELS_VERSION, render_dataset
+    from perception.cod.data import LABELS_VERSION, RENDER_DEPENDS, render_dataset
     from skills.render_cache import cached_all
 
-    c = CODConfig()  # the settings of `tamp train-cod` (8 agent frames an episode), so its cache serves
+    c = CODConfig()  # the settings of `tamp train-cod`, so its cache serves
     settings = dict(image_size=c.image_size, agent_frames=8, demo_frames=c.demo_frames, demo_size=c.demo_size)
-    arrays = [a for a in cached_all(paths, cache, settings, render_dataset, {"labels": LABELS_VERSION}, None, workers)
-              if "demos" in a]
+    arrays = [a for a in cached_all(paths, cache, settings, render_dataset, {"labels": LABELS_VERSION}, None, workers,
+                                    RENDER_DEPENDS) if "demos" in a]
     return np.concatenate([a["demos"] for a in arrays]), np.concatenate([a["demo_variation"] for a in arrays]).astype(str)
 
 

@@ -20,12 +20,13 @@ from pathlib import Path
 import numpy as np
 
 from perception.cod.config import COD_CLASSES
-from skills.render_cache import cached_all
+from skills.render_cache import by_robot, cached_all
 
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"  # skills.demonstrations.DEMONSTRATOR
 REACHING_PHASES = ("approach", "descend", "grasp")  # the skill's reaching part; the rest is placing
 MAX_BOXES = 16
 LABELS_VERSION = 3  # 2: every free slot is a slot command's target place; 3: free at the episode's start
+RENDER_DEPENDS = by_robot(AGENT_ROBOT, ("image_size", "agent_frames"), ("image_size", "demo_frames", "demo_size"))
 MIN_BOX_SIDE = 2.0  # pixels: smaller projected boxes (far out of view, clipped) are dropped
 
 
@@ -148,7 +149,8 @@ def load(paths: list[Path], env: str, cache: Path, image_size: int, agent_frames
     settings = dict(image_size=image_size, agent_frames=agent_frames, demo_frames=demo_frames, demo_size=demo_size)
     check_datasets(paths, env)
     agent, demo = [], []
-    for arrays in cached_all(paths, cache, settings, render_dataset, {"labels": LABELS_VERSION}, progress, workers):
+    for arrays in cached_all(paths, cache, settings, render_dataset, {"labels": LABELS_VERSION}, progress, workers,
+                             RENDER_DEPENDS):
         (agent if str(arrays["robot"]) == AGENT_ROBOT else demo).append(arrays)
     agent = [a for a in agent if "images" in a]
     demo = [d for d in demo if "demos" in d]  # a dataset of failed demonstrations only adds none

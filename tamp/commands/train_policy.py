@@ -167,6 +167,9 @@ def run(args) -> int:
         detector, _ = load_detector(args.cod, args.env)
         theirs = (detector.config.image_size, detector.config.demo_frames, detector.config.demo_size)
         ours = (model_cfg.image_size, model_cfg.demo_frames, model_cfg.demo_size)
+        if args.demo_size not in (None, detector.config.demo_size):
+            raise UsageError(f"--demo-size {args.demo_size}: the detector {args.cod} takes demonstration frames of "
+                             f"{detector.config.demo_size}, and a variant fed its boxes takes its sizes")
         if theirs != ours:
             raise UsageError(f"--cod {args.cod}: image size, demonstration frames and size {theirs}, "
                              f"the policy's {ours}")

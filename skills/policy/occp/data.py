@@ -19,10 +19,12 @@ from pathlib import Path
 import numpy as np
 
 from skills.policy.occp.enable import placing_labels, reaching_also
-from skills.render_cache import cached_all
+from skills.render_cache import by_robot, cached_all
 
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"
 RENDER_VERSION = {"occp-steps": 2}
+# an agent dataset's samples do not depend on the demonstration frames, nor a demonstrator's clips on the action repeat
+RENDER_DEPENDS = by_robot(AGENT_ROBOT, ("image_size", "repeat"), ("image_size", "demo_frames", "demo_size"))
 PROPRIO_KEYS = ("robot0_joint_pos", "robot0_gripper_qpos", "robot0_eef_pos")
 
 
@@ -134,7 +136,8 @@ def load(paths: list[Path], env: str, cache: Path, image_size: int, repeat: int,
     settings = dict(image_size=image_size, repeat=repeat, demo_frames=demo_frames, demo_size=demo_size)
     check_datasets(paths, env)
     agent, demo = [], []
-    for arrays in cached_all(paths, cache, settings, render_steps, RENDER_VERSION, progress, workers):
+    for arrays in cached_all(paths, cache, settings, render_steps, RENDER_VERSION, progress, workers,
+                             RENDER_DEPENDS):
         (agent if str(arrays["robot"]) == AGENT_ROBOT else demo).append(arrays)
     agent = [a for a in agent if "images" in a]
     demo = [d for d in demo if "demos" in d]
