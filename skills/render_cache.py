@@ -4,7 +4,7 @@
 The cache file is `cache/<dataset name>-<hash>.npz` (plain arrays, no pickles, written
 atomically), the hash over the dataset's path, size and modification time, the renderer's
 version and the settings that dataset's render depends on (all of them unless the caller says
-which, e.g. `by_robot`): a changed dataset or setting renders again, a setting only the other
+which, e.g. `ByRobot`): a changed dataset or setting renders again, a setting only the other
 robot's datasets use does not, and a killed run re-renders at most the datasets it was on (one per
 rendering process).
 """
@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable, Iterable
 
@@ -23,21 +24,27 @@ from planner.files import write_npz_atomic
 Depends = Callable[[Path], Iterable[str]]  # a dataset -> the names of the settings its render uses
 
 
-def by_robot(agent_robot: str, agent: Iterable[str], demonstrator: Iterable[str]) -> Depends:
-    """The `depends` of a renderer that uses the settings `agent` on the datasets of
-    `agent_robot` and `demonstrator` on the others (by the robot the dataset records)."""
-    def depends(path: Path) -> tuple[str, ...]:
+@dataclass(frozen=True)
+class ByRobot:
+    """A `Depends`: a renderer uses the settings `agent` on the datasets of `agent_robot` and
+    `demonstrator` on the others (by the robot the dataset records)."""
+
+    agent_robot: str
+    agent: tuple[str, ...]
+    demonstrator: tuple[str, ...]
+
+    def __call__(self, path: Path) -> tuple[str, ...]:
         from skills.dataset import summary
 
-        return tuple(agent if summary(path)["env_args"]["robot"] == agent_robot else demonstrator)
-    return depends
+        return self.agent if summary(path)["env_args"]["robot"] == self.agent_robot else self.demonstrator
 
 
 def cached_all(paths: list[Path], cache: Path, settings: dict, render, version: dict, progress=None,
                workers: int = 1, depends: Depends | None = None) -> list[dict[str, np.ndarray]]:
-    """`cached` of every path, in order. With `workers` > 1 the datasets not in the cache yet are
-    first rendered in that many processes (one dataset each; `render` must be a module-level
-    function), and `progress` then counts a dataset's episodes when it is done."""
+    """`cached` of every path, in order, each keyed on the settings `depends(path)` names (all of
+    them without `depends`). With `workers` > 1 the datasets not in the cache yet are first
+    rendered in that many processes (one dataset each; `render` must be a module-level function),
+    and `progress` then counts a dataset's episodes when it is done."""
     files = {p: _file(p, cache, settings, version, depends) for p in paths}
     missing = [p for p in paths if not files[p].exists()]
     counted: set = set()

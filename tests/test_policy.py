@@ -729,7 +729,10 @@ def test_train_policy_end_to_end_on_two_tiny_datasets(tmp_path, capsys):
     small = data.load(paths, "blocks", tmp_path / "cache2", c.image_size, c.action_repeat, c.demo_frames, 32)
     assert [f.name.split("-")[0] for f in set((tmp_path / "cache2").iterdir()) - before] == ["panda"]
     assert small.demos.shape[2:4] == (32, 32)
-    np.testing.assert_array_equal(small.images, one.images)
+    # and another action repeat the agent's samples, not the clips
+    before = set((tmp_path / "cache2").iterdir())
+    data.load(paths, "blocks", tmp_path / "cache2", c.image_size, c.action_repeat + 1, c.demo_frames, c.demo_size)
+    assert [f.name.split("-")[0] for f in set((tmp_path / "cache2").iterdir()) - before] == ["ur5e"]
 
 
 class _Swapped:

@@ -26,3 +26,17 @@ def test_a_dataset_renders_again_only_for_a_setting_its_render_depends_on(tmp_pa
     # without `depends`, every setting keys every dataset
     cached_all([agent], tmp_path / "cache", dict(size=3, frames=6), render, {"v": 1})
     assert rendered[-1] == "agent.hdf5"
+
+
+def test_every_setting_a_renderer_takes_keys_the_datasets_of_one_robot_or_both():
+    """A new render setting left out of a RENDER_DEPENDS would serve stale frames: it fails here."""
+    import inspect
+
+    from perception.cod import data as cod_data
+    from skills.policy.occp import data as policy_data
+
+    for render, depends in ((policy_data.render_steps, policy_data.RENDER_DEPENDS),
+                            (cod_data.render_dataset, cod_data.RENDER_DEPENDS)):
+        takes = set(inspect.signature(render).parameters) - {"path", "progress"}
+        assert set(depends.agent) | set(depends.demonstrator) == takes
+        assert "image_size" in depends.agent and "image_size" in depends.demonstrator  # the camera's size

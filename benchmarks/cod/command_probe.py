@@ -32,7 +32,7 @@ def load_clips(paths: list[Path], cache: Path, workers: int) -> tuple[np.ndarray
     from perception.cod.data import LABELS_VERSION, RENDER_DEPENDS, render_dataset
     from skills.render_cache import cached_all
 
-    c = CODConfig()  # the settings of `tamp train-cod`, so its cache serves
+    c = CODConfig()  # the settings of `tamp train-cod` (8 agent frames an episode), so its cache serves
     settings = dict(image_size=c.image_size, agent_frames=8, demo_frames=c.demo_frames, demo_size=c.demo_size)
     arrays = [a for a in cached_all(paths, cache, settings, render_dataset, {"labels": LABELS_VERSION}, None, workers,
                                     RENDER_DEPENDS) if "demos" in a]

@@ -3,8 +3,9 @@ demonstration clips, paired by command variation.
 
 Datasets are collected without images (`tamp collect --no-render`); the frames the detector uses
 are rendered here from the stored simulator states (a few per episode: cheaper than rendering
-every step) and cached per source dataset in `cache/<name>-<settings hash>.npz` (written
-atomically, plain arrays, no pickles), so a killed run re-renders at most one dataset.
+every step) and cached per source dataset in `cache/<name>-<settings hash>.npz`
+(skills/render_cache.py: written atomically, plain arrays, no pickles, keyed on the settings of
+that dataset's robot), so a killed run re-renders at most the datasets it was on.
 
 Per agent episode: `agent_frames` frames spread evenly over the episode, each with the boxes of
 every object and place in view and their class (target / no-target / target-place /
@@ -20,13 +21,13 @@ from pathlib import Path
 import numpy as np
 
 from perception.cod.config import COD_CLASSES
-from skills.render_cache import by_robot, cached_all
+from skills.render_cache import ByRobot, cached_all
 
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"  # skills.demonstrations.DEMONSTRATOR
 REACHING_PHASES = ("approach", "descend", "grasp")  # the skill's reaching part; the rest is placing
 MAX_BOXES = 16
 LABELS_VERSION = 3  # 2: every free slot is a slot command's target place; 3: free at the episode's start
-RENDER_DEPENDS = by_robot(AGENT_ROBOT, ("image_size", "agent_frames"), ("image_size", "demo_frames", "demo_size"))
+RENDER_DEPENDS = ByRobot(AGENT_ROBOT, ("image_size", "agent_frames"), ("image_size", "demo_frames", "demo_size"))
 MIN_BOX_SIDE = 2.0  # pixels: smaller projected boxes (far out of view, clipped) are dropped
 
 

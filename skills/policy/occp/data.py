@@ -19,12 +19,12 @@ from pathlib import Path
 import numpy as np
 
 from skills.policy.occp.enable import placing_labels, reaching_also
-from skills.render_cache import by_robot, cached_all
+from skills.render_cache import ByRobot, cached_all
 
 AGENT_ROBOT, DEMO_ROBOT = "ur5e", "panda"
 RENDER_VERSION = {"occp-steps": 2}
 # an agent dataset's samples do not depend on the demonstration frames, nor a demonstrator's clips on the action repeat
-RENDER_DEPENDS = by_robot(AGENT_ROBOT, ("image_size", "repeat"), ("image_size", "demo_frames", "demo_size"))
+RENDER_DEPENDS = ByRobot(AGENT_ROBOT, ("image_size", "repeat"), ("image_size", "demo_frames", "demo_size"))
 PROPRIO_KEYS = ("robot0_joint_pos", "robot0_gripper_qpos", "robot0_eef_pos")
 
 
